@@ -1,0 +1,52 @@
+/* Derived fields and point values of a state, computed with the same kernels as the
+ * residual: speed, pressure, viscosity, shear rate, the paper's maximum shear stress of
+ * blood, the displacement and the wall pressure.
+ *
+ * These work on a whole state gathered on one rank ("full" arrays indexed by global dof);
+ * output and post-processing are done there (2D meshes are small). */
+#ifndef STENOFSI_FIELDS_H
+#define STENOFSI_FIELDS_H
+
+#include <stenofsi/problem.h>
+#include <stenofsi/case.h>
+
+typedef struct {
+  PetscBool fluid;      /* the point lies in the fluid (fluid values are defined) */
+  PetscReal v[2], speed, p, mu, gamma, max_shear;
+  PetscReal xi[2], p_hs;
+} FsiPointValues;
+
+typedef struct {
+  char      name[FSI_NAME_LEN];
+  PetscReal X[2];       /* reference position (m) */
+  PetscInt  cell;       /* cell holding it, a fluid cell when it lies on the interface */
+  PetscReal xi[2];      /* reference coordinates in that cell */
+} FsiProbe;
+
+/* Nodal fields on the P2 nodes (for VTU output); fluid values are zero in the solid. */
+typedef struct {
+  PetscInt   nnodes;
+  PetscReal *v, *speed, *p, *mu, *gamma, *max_shear, *xi, *p_hs;
+} FsiNodalFields;
+
+/* Gather a global vector onto rank 0 (full array in global numbering). */
+typedef struct {
+  VecScatter scatter;
+  Vec        full;
+} FsiGather;
+PetscErrorCode FsiGatherCreate(Vec global, FsiGather *g);
+PetscErrorCode FsiGatherDo(FsiGather *g, Vec global, const PetscScalar **full);
+PetscErrorCode FsiGatherRestore(FsiGather *g, const PetscScalar **full);
+PetscErrorCode FsiGatherDestroy(FsiGather *g);
+
+/* Locate probes in the reference mesh (an error if one lies outside). */
+PetscErrorCode FsiProbesLocate(FsiMesh mesh, PetscInt n, const FsiProbeSpec *spec, FsiProbe *probes);
+/* Values at reference coordinates xi of a cell, from full arrays of the state and the
+ * previous state (u_old may be NULL in a steady solve). */
+PetscErrorCode FsiEvaluatePoint(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, PetscInt cell, const PetscReal xi[2], FsiPointValues *val);
+
+PetscErrorCode FsiNodalFieldsCreate(FsiMesh mesh, FsiNodalFields *f);
+PetscErrorCode FsiNodalFieldsCompute(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, FsiNodalFields *f);
+PetscErrorCode FsiNodalFieldsDestroy(FsiNodalFields *f);
+
+#endif

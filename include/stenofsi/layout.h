@@ -1,0 +1,93 @@
+/* Which unknowns live on which nodes, their global numbering, and the rows that replace
+ * or redirect the weak equations (boundary conditions and the interface coupling).
+ *
+ * Fields: v (P2, fluid nodes), p (P1, fluid vertices), xi (P2, every node when the mesh
+ * moves), p_hs (P1, vertices of incompressible solid regions).  Interface vertices carry
+ * p and p_hs separately; interface nodes carry v and one shared xi.
+ *
+ * Rows.  Each weak test function sends its residual to a row:
+ *   - momentum tests (v) at free fluid nodes -> the v row;
+ *   - momentum tests at interface nodes -> the xi row of that node (stress balance: the fluid
+ *     residual is added to the wall equation, no traction is ever computed), while the v row
+ *     holds the kinematic condition v - (xi - xi^n)/dt = 0;
+ *   - mesh tests (xi) from fluid cells -> the xi row at fluid-only nodes (ALE extension);
+ *   - mesh tests from solid cells -> the xi row at solid nodes (wall equation);
+ *   - tests of nodes with a prescribed value are dropped (-1): a strong row holds the condition.
+ * Boundary roles by physical name: "inlet" (prescribed velocity), "outlet" (do-nothing),
+ * "wall" (rigid, no-slip), "interface" (fluid-wall coupling; rigid when the mesh has no
+ * solid), "wall_fixed" (xi = 0).  The mesh displacement is zero on every fluid boundary
+ * but the interface. */
+#ifndef STENOFSI_LAYOUT_H
+#define STENOFSI_LAYOUT_H
+
+#include <stenofsi/mesh.h>
+#include <petscvec.h>
+
+typedef enum { FSI_FIELD_V = 0, FSI_FIELD_P = 1, FSI_FIELD_XI = 2, FSI_FIELD_PHS = 3, FSI_NFIELDS = 4 } FsiField;
+extern const char *const FsiFieldNames[];
+
+typedef enum { FSI_STRONG_ZERO = 0, FSI_STRONG_DIRICHLET = 1, FSI_STRONG_KINEMATIC = 2 } FsiStrongKind;
+
+typedef struct {
+  PetscInt      row;    /* global row (= the dof it constrains) */
+  FsiStrongKind kind;
+  PetscInt      node, comp;
+  PetscInt      xi_col; /* kinematic rows: the xi dof of the same node and component */
+  PetscInt      bc;     /* Dirichlet rows: index of the velocity condition */
+} FsiStrongRow;
+
+/* Node roles (bit flags) */
+#define FSI_ROLE_INLET      (1 << 0)
+#define FSI_ROLE_OUTLET     (1 << 1)
+#define FSI_ROLE_WALL       (1 << 2)
+#define FSI_ROLE_INTERFACE  (1 << 3)
+#define FSI_ROLE_WALL_FIXED (1 << 4)
+#define FSI_ROLE_DIRICHLET  (1 << 5) /* extra prescribed-velocity boundary (verification) */
+#define FSI_ROLE_TRACTION   (1 << 6) /* extra prescribed-traction boundary (verification) */
+
+#define FSI_MAX_EXTRA_BC 8
+typedef struct {
+  PetscBool   force_mesh_motion;           /* xi unknown even without a solid (verification) */
+  PetscBool  *region_incompressible;       /* [nregions] solid region carries p_hs */
+  PetscInt    ndirichlet;                  /* extra velocity Dirichlet boundaries: bc index 1.. */
+  const char *dirichlet[FSI_MAX_EXTRA_BC];
+  PetscInt    ntraction;                   /* extra traction (Neumann) boundaries */
+  const char *traction[FSI_MAX_EXTRA_BC];
+} FsiLayoutOptions;
+
+typedef struct _n_FsiLayout *FsiLayout;
+struct _n_FsiLayout {
+  MPI_Comm                comm;
+  FsiMesh                 mesh;
+  const FsiMeshPartition *part;
+  PetscBool               active[FSI_NFIELDS];
+  PetscInt                ncomp[FSI_NFIELDS];
+  PetscInt               *dof[FSI_NFIELDS];       /* [nnodes] first global dof of the field at the node, or -1 */
+  PetscInt               *row_fluid[FSI_NFIELDS]; /* [nnodes] row of a fluid cell's test (v, p, xi), or -1 */
+  PetscInt               *row_solid[FSI_NFIELDS]; /* [nnodes] row of a solid cell's test (xi, p_hs), or -1 */
+  PetscInt               *roles;                  /* [nnodes] FSI_ROLE_* flags */
+  PetscInt                N, rstart, rend;        /* global size and owned range */
+  PetscInt               *owned_field;            /* [rend - rstart] field of each owned dof */
+  PetscInt               *owned_node;             /* [rend - rstart] node of each owned dof */
+  PetscInt                nstrong;
+  FsiStrongRow           *strong;                 /* owned strong rows */
+  PetscInt                nlocal;                 /* size of the local (ghosted) vector */
+  PetscInt               *local_to_global;        /* [nlocal] */
+  PetscInt               *global_to_local;        /* [N], -1 if not needed here */
+  VecScatter              scatter;
+  Vec                     global_template, local_template;
+  PetscInt                ncount[FSI_NFIELDS];    /* global number of dofs per field */
+  PetscInt                ntraction;
+  char                    traction_name[FSI_MAX_EXTRA_BC][FSI_NAME_LEN];
+};
+
+PetscErrorCode FsiLayoutCreate(MPI_Comm comm, FsiMesh mesh, const FsiMeshPartition *part, const FsiLayoutOptions *opt, FsiLayout *layout);
+PetscErrorCode FsiLayoutDestroy(FsiLayout *layout);
+PetscErrorCode FsiLayoutCreateGlobalVector(FsiLayout layout, Vec *v);
+PetscErrorCode FsiLayoutCreateLocalVector(FsiLayout layout, Vec *v);
+PetscErrorCode FsiLayoutGlobalToLocal(FsiLayout layout, Vec global, Vec local);
+/* The owned dofs of a field (for per-field norms and the partitioned scheme's blocks). */
+PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt region_kind_mask, IS *is);
+PetscErrorCode FsiLayoutView(FsiLayout layout);
+
+#endif

@@ -1,0 +1,132 @@
+/* The discrete problem: mesh, layout, physical parameters, boundary data and the state of
+ * the time step, with the assembly of the global residual and its Jacobian.
+ *
+ * One residual holds every equation (fluid momentum and mass, ALE extension, wall
+ * equilibrium and incompressibility, boundary and kinematic rows); the schemes choose
+ * which unknowns they solve for (monolithic: all; partitioned: blocks of them) and which
+ * kernel variants apply (FsiFluidParams). */
+#ifndef STENOFSI_PROBLEM_H
+#define STENOFSI_PROBLEM_H
+
+#include <stenofsi/mesh.h>
+#include <stenofsi/layout.h>
+#include <stenofsi/element.h>
+#include <stenofsi/fluid.h>
+#include <stenofsi/wall.h>
+#include <stenofsi/ale.h>
+#include <petscmat.h>
+
+typedef enum { FSI_WAVEFORM_PAPER = 0, FSI_WAVEFORM_CONSTANT = 1, FSI_WAVEFORM_RAMP = 2 } FsiWaveform;
+extern const char *const FsiWaveforms[];
+
+/* Parabolic inflow over the (straight) boundary named "inlet", scaled by a waveform:
+ *   v(X, t) = U(t) 4 s (1 - s) d,  s in [0, 1] along the inlet, d the inward normal,
+ *   paper:    U = U_peak sin^2(2 pi t / T) for (t mod T) < T/2, else 0
+ *   constant: U = U_peak
+ *   ramp:     U = U_peak (1 - cos(pi t / t_ramp)) / 2 for t < t_ramp, then U_peak. */
+typedef struct {
+  FsiWaveform waveform;
+  PetscReal   peak;      /* m/s */
+  PetscReal   period;    /* s */
+  PetscReal   ramp_time; /* s */
+  PetscBool   present;
+  PetscReal   origin[2], tangent[2], length, direction[2];
+} FsiInlet;
+
+typedef PetscErrorCode (*FsiVelocityFn)(void *ctx, const PetscReal X[2], PetscReal t, PetscReal v[2]);
+/* body force per unit current volume at the current position x (N/m^3) */
+typedef PetscErrorCode (*FsiForceFn)(void *ctx, const PetscReal x[2], PetscReal t, PetscReal f[2]);
+/* traction on a boundary, per unit reference length, at X with outward reference normal n (N/m^2) */
+typedef PetscErrorCode (*FsiTractionFn)(void *ctx, const PetscReal X[2], const PetscReal n[2], PetscReal t, PetscReal g[2]);
+
+typedef enum { FSI_JACOBIAN_ANALYTIC = 0, FSI_JACOBIAN_FD = 1 } FsiJacobianType;
+extern const char *const FsiJacobianTypes[];
+
+/* Which parts of the residual an assembly computes (the partitioned scheme assembles blocks). */
+typedef struct {
+  PetscBool fluid; /* fluid momentum and mass (fluid cells) */
+  PetscBool ale;   /* mesh extension rows (fluid cells) */
+  PetscBool solid; /* wall rows (solid cells) */
+  PetscBool strong;
+} FsiAssemblyMask;
+
+typedef struct {
+  PetscLogDouble assembly, factorization, solve, output, post;
+} FsiTimers;
+
+typedef struct _n_FsiProblem *FsiProblem;
+struct _n_FsiProblem {
+  MPI_Comm         comm;
+  FsiMesh          mesh; /* owned */
+  FsiMeshPartition part;
+  FsiLayout        layout;
+  FsiLayoutOptions layout_options;
+  PetscInt         quadrature_degree;
+  FsiTabulation    tab;
+  FsiQuadratureLine qline;
+
+  /* physics */
+  FsiViscosityParams visc;
+  FsiFluidParams     fluid;
+  FsiSolidParams    *solid; /* [nregions]; used for solid regions */
+  PetscBool         *region_incompressible;
+  FsiAleParams       ale;
+  FsiInlet           inlet;
+
+  /* verification hooks (tests): extra Dirichlet velocities (bc index 1..), body force, tractions */
+  FsiVelocityFn velocity_bc[FSI_MAX_EXTRA_BC + 1];
+  void         *velocity_ctx[FSI_MAX_EXTRA_BC + 1];
+  FsiForceFn    body_force;
+  void         *body_force_ctx;
+  FsiTractionFn traction[FSI_MAX_EXTRA_BC];
+  void         *traction_ctx[FSI_MAX_EXTRA_BC];
+
+  /* state of the step: the unknown is at time t, the previous step at t - dt */
+  PetscReal t, dt;
+  PetscBool steady;
+  Vec       U_old, U_old_loc, U_loc;
+  /* given fields of the partitioned scheme (full-layout vectors; NULL: not given) */
+  Vec       geometry_loc;      /* xi slots: the fluid's geometry */
+  Vec       mesh_velocity_loc; /* xi slots: the mesh velocity w */
+  Vec       convection_loc;    /* v slots: the convecting velocity */
+  PetscReal *mu_point;         /* [ncells][nq] viscosity coefficient when viscosity_lagged */
+  PetscReal *ale_cell_factor;  /* [ncells] */
+
+  FsiAssemblyMask mask;
+  FsiJacobianType jacobian_type;
+  PetscReal       fd_relative_step;
+  PetscReal       scale[FSI_NFIELDS]; /* typical magnitude of each field (SI) */
+  FsiTimers       timers;
+  PetscBool       setup;
+};
+
+PetscErrorCode FsiProblemCreate(MPI_Comm comm, FsiMesh mesh, FsiProblem *prob);
+PetscErrorCode FsiProblemSetFromOptions(FsiProblem prob);
+PetscErrorCode FsiProblemSetUp(FsiProblem prob);
+PetscErrorCode FsiProblemDestroy(FsiProblem *prob);
+
+/* Initial state: at rest, p_hs at the rest (stress-free) value. */
+PetscErrorCode FsiProblemInitialState(FsiProblem prob, Vec U);
+/* Start a step from the accepted state U_old at time t_old to time t_old + dt. */
+PetscErrorCode FsiProblemSetStep(FsiProblem prob, Vec U_old, PetscReal t_new, PetscReal dt);
+
+PetscErrorCode FsiProblemCreateMatrix(FsiProblem prob, Mat *J);
+/* F(U).  *admissible is PETSC_FALSE (and F undefined) if a cell is inverted at U. */
+PetscErrorCode FsiProblemResidual(FsiProblem prob, Vec U, Vec F, PetscBool *admissible);
+PetscErrorCode FsiProblemJacobian(FsiProblem prob, Vec U, Mat J);
+
+/* Inlet velocity at X and time t (m/s), and the waveform U(t). */
+PetscReal      FsiInletWaveform(const FsiInlet *inlet, PetscReal t);
+PetscErrorCode FsiInletVelocity(const FsiInlet *inlet, const PetscReal X[2], PetscReal t, PetscReal v[2]);
+
+/* Force on each boundary of a list, from the fluid momentum residual at the converged state
+ * (minus the residual tested with the indicator of the boundary's nodes): the force the
+ * fluid exerts on the body (N/m).  A node on two listed boundaries counts for the first. */
+PetscErrorCode FsiProblemBoundaryForces(FsiProblem prob, Vec U, PetscInt nb, const PetscInt *boundaries, PetscReal (*force)[2]);
+
+/* Post-processing on full arrays (a state gathered in global numbering): the fluid
+ * kernel's point state in a fluid cell, and the displacement and wall pressure in any cell. */
+PetscErrorCode FsiProblemFluidPointAt(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, PetscInt cell, const PetscReal xi[2], FsiFluidPoint *pt, FsiFluidState *st, PetscBool *ok);
+PetscErrorCode FsiProblemDisplacementAt(FsiProblem prob, const PetscScalar *u, PetscInt cell, const PetscReal xi[2], PetscReal xi_val[2], PetscReal grad_xi[2][2], PetscReal *p_hs);
+
+#endif

@@ -1,0 +1,47 @@
+/* Time-step schemes over one problem: "monolithic" (one Newton solve of the whole residual
+ * per step) and, later, "partitioned" (the paper's staggered loop).  Selected by name with
+ * -scheme; each is a static const ops table. */
+#ifndef STENOFSI_SCHEME_H
+#define STENOFSI_SCHEME_H
+
+#include <stenofsi/problem.h>
+#include <stenofsi/newton.h>
+
+typedef struct {
+  PetscInt  newton_iterations, factorizations, coupling_iterations, backtracks;
+  PetscReal residual0, residual, tolerance; /* scaled max norms of the (monolithic) residual */
+  PetscReal interface_residual;             /* partitioned: relative interface displacement change */
+  PetscBool converged;
+  char      reason[256];
+} FsiStepStats;
+
+typedef struct _n_FsiScheme *FsiScheme;
+typedef struct {
+  const char *name;
+  PetscErrorCode (*setup)(FsiScheme);
+  PetscErrorCode (*step)(FsiScheme, Vec U_old, Vec U, PetscReal t_new, PetscReal dt, FsiStepStats *);
+  PetscErrorCode (*destroy)(FsiScheme);
+} FsiSchemeOps;
+
+struct _n_FsiScheme {
+  const FsiSchemeOps *ops;
+  FsiProblem          prob;
+  void               *data;
+};
+
+extern const FsiSchemeOps FsiSchemeMonolithic;
+
+PetscErrorCode FsiSchemeCreate(FsiProblem prob, const char *name, FsiScheme *scheme);
+PetscErrorCode FsiSchemeStep(FsiScheme scheme, Vec U_old, Vec U, PetscReal t_new, PetscReal dt, FsiStepStats *stats);
+PetscErrorCode FsiSchemeDestroy(FsiScheme *scheme);
+
+/* Newton scaling of a problem from its Jacobian (newton.h): uscale_j = 1/s(field j),
+ * fscale_i = 1/(max_j |J_ij| s(nat(i))) over the columns j of row i's own field nat(i)
+ * (v rows and p rows: v columns; xi and p_hs rows: xi columns). */
+PetscErrorCode FsiProblemNewtonScaling(FsiProblem prob, Mat J, Vec uscale, Vec fscale);
+
+/* Residual and Jacobian of the problem, as Newton callbacks (ctx = FsiProblem). */
+PetscErrorCode FsiProblemResidualCallback(void *ctx, Vec U, Vec F, PetscBool *admissible);
+PetscErrorCode FsiProblemJacobianCallback(void *ctx, Vec U, Mat J);
+
+#endif

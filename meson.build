@@ -1,0 +1,63 @@
+project('stenofsi', 'c',
+  version : '0.1.0',
+  license : 'BSD-2-Clause',
+  meson_version : '>= 1.0',
+  default_options : ['c_std=gnu11', 'warning_level=2', 'buildtype=debugoptimized', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+
+# PETSc's pkg-config file has no MPI include path: add MPI explicitly (toolchain.md, sec. 1).
+petsc = dependency('petsc', version : '>= 3.18')
+mpi = dependency('mpi', language : 'c')
+# SUNDIALS 6.4 ships no .pc file; its libraries are found directly.
+kinsol = cc.find_library('sundials_kinsol', has_headers : ['kinsol/kinsol.h'])
+nvecpetsc = cc.find_library('sundials_nvecpetsc')
+metis = cc.find_library('metis', has_headers : ['metis.h'])
+gmsh = cc.find_library('gmsh', has_headers : ['gmshc.h'])
+m = cc.find_library('m', required : false)
+
+deps = [petsc, mpi, kinsol, nvecpetsc, metis, gmsh, m]
+
+add_project_arguments('-Wno-unused-parameter', language : 'c')
+
+inc = include_directories('include')
+
+libstenofsi_src = files(
+  'src/mesh/mesh.c',
+  'src/mesh/gmsh_io.c',
+  'src/mesh/partition.c',
+  'src/fem/element.c',
+  'src/fem/layout.c',
+  'src/fem/problem.c',
+  'src/fem/assemble.c',
+  'src/physics/viscosity.c',
+  'src/physics/fluid.c',
+  'src/physics/ale.c',
+  'src/physics/wall.c',
+  'src/solver/kinsol_adapter.c',
+  'src/schemes/scheme.c',
+  'src/schemes/monolithic.c',
+  'src/post/fields.c',
+  'src/io/output.c',
+  'src/case.c',
+  'src/run.c',
+)
+
+# The paper geometry is compiled in, so that the paper case runs without a mesh file.
+python = find_program('python3')
+embedded_geo = custom_target('embedded_geo',
+  input : 'meshes/stenosis2d.geo',
+  output : 'embedded_stenosis2d_geo.c',
+  command : [python, files('tools/embed_file.py'), '@INPUT@', '@OUTPUT@', 'stenofsi_embedded_stenosis2d_geo'])
+libstenofsi_src += embedded_geo
+
+libstenofsi = library('stenofsi', libstenofsi_src,
+  include_directories : inc,
+  dependencies : deps,
+  install : true)
+
+stenofsi_dep = declare_dependency(link_with : libstenofsi, include_directories : inc, dependencies : deps)
+
+executable('stenofsi', 'src/main.c', dependencies : stenofsi_dep, install : true)
+
+subdir('tests')

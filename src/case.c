@@ -1,0 +1,176 @@
+/* Run options, their validation, and the check for options nobody used. */
+#include <stenofsi/case.h>
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* meshes/stenosis2d.geo, compiled in (see meson.build) so that the paper case runs from any
+ * directory without a mesh file. */
+extern const char   stenofsi_embedded_stenosis2d_geo[];
+extern const size_t stenofsi_embedded_stenosis2d_geo_len;
+
+static PetscErrorCode ParseProbes(MPI_Comm comm, const char *spec, FsiCase *c)
+{
+  char *copy, *save = NULL;
+
+  PetscFunctionBeginUser;
+  c->nprobes = 0;
+  if (!spec[0]) PetscFunctionReturn(0);
+  PetscCall(PetscStrallocpy(spec, &copy));
+  for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    char  name[FSI_NAME_LEN], *end1, *end2, *colon = strchr(tok, ':');
+    PetscCheck(c->nprobes < FSI_MAX_PROBES, comm, PETSC_ERR_USER_INPUT, "-probes: at most %d probes", FSI_MAX_PROBES);
+    PetscCheck(colon && colon > tok && (size_t)(colon - tok) < sizeof name, comm, PETSC_ERR_USER_INPUT, "-probes: \"%s\" is not NAME:x:y", tok);
+    PetscCall(PetscStrncpy(name, tok, (size_t)(colon - tok) + 1));
+    double x = strtod(colon + 1, &end1);
+    PetscCheck(end1 != colon + 1 && *end1 == ':', comm, PETSC_ERR_USER_INPUT, "-probes: \"%s\" is not NAME:x:y (x and y in m)", tok);
+    double y = strtod(end1 + 1, &end2);
+    PetscCheck(end2 != end1 + 1 && *end2 == 0, comm, PETSC_ERR_USER_INPUT, "-probes: \"%s\" is not NAME:x:y (x and y in m)", tok);
+    PetscCall(PetscStrncpy(c->probes[c->nprobes].name, name, FSI_NAME_LEN));
+    c->probes[c->nprobes].x[0] = x;
+    c->probes[c->nprobes].x[1] = y;
+    c->nprobes++;
+  }
+  PetscCall(PetscFree(copy));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ParseGeoParams(MPI_Comm comm, const char *spec, FsiGeoParams *geo)
+{
+  char *copy, *save = NULL;
+
+  PetscFunctionBeginUser;
+  geo->n = 0;
+  if (!spec[0]) PetscFunctionReturn(0);
+  PetscCall(PetscStrallocpy(spec, &copy));
+  for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    char *colon = strchr(tok, ':'), *end;
+    PetscCheck(geo->n < FSI_MAX_GEO_PARAMS, comm, PETSC_ERR_USER_INPUT, "-mesh_set: at most %d parameters", FSI_MAX_GEO_PARAMS);
+    PetscCheck(colon && colon > tok && (size_t)(colon - tok) < FSI_NAME_LEN, comm, PETSC_ERR_USER_INPUT, "-mesh_set: \"%s\" is not NAME:VALUE", tok);
+    PetscCall(PetscStrncpy(geo->name[geo->n], tok, (size_t)(colon - tok) + 1));
+    geo->value[geo->n] = strtod(colon + 1, &end);
+    PetscCheck(end != colon + 1 && *end == 0, comm, PETSC_ERR_USER_INPUT, "-mesh_set: \"%s\" is not NAME:VALUE", tok);
+    geo->n++;
+  }
+  PetscCall(PetscFree(copy));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiCaseSetFromOptions(MPI_Comm comm, const char *case_file, FsiCase *c)
+{
+  char      probes[1024] = "A:0.015:0.0035,B:0.0163:0.0003,C:0.025:0.0010", geo[1024] = "", forces[1024] = "";
+  char      times[512]  = "0.01,0.25,0.5,1";
+  PetscBool set;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(c, sizeof *c));
+  c->mesh_size_factor = 1;
+  c->t_final          = 4;
+  c->dt               = 0.01;
+  c->output_every     = 10;
+  if (case_file) {
+    const char *base = strrchr(case_file, '/');
+    base             = base ? base + 1 : case_file;
+    PetscCall(PetscStrncpy(c->case_name, base, sizeof c->case_name));
+    char *dot = strrchr(c->case_name, '.');
+    if (dot) *dot = 0;
+  } else PetscCall(PetscStrncpy(c->case_name, "default", sizeof c->case_name));
+
+  PetscOptionsBegin(comm, NULL, "Run (case) options", NULL);
+  PetscCall(PetscOptionsString("-case_name", "name of the case (default: the options file's base name)", NULL, c->case_name, c->case_name, sizeof c->case_name, NULL));
+  PetscCall(PetscOptionsString("-mesh", "mesh: a .geo file (meshed by gmsh at start-up, second order) or a .msh v4 file; default: the embedded paper geometry", NULL, c->mesh_file, c->mesh_file, sizeof c->mesh_file, NULL));
+  PetscCall(PetscOptionsReal("-mesh_size_factor", "factor on every mesh size of a .geo file [-]", NULL, c->mesh_size_factor, &c->mesh_size_factor, NULL));
+  PetscCall(PetscOptionsString("-mesh_set", "parameters of a .geo file, NAME:VALUE,... (SI units, see the .geo file)", NULL, geo, geo, sizeof geo, NULL));
+  PetscCall(PetscOptionsString("-output_dir", "directory of the outputs (default out/<case name>)", NULL, c->output_dir, c->output_dir, sizeof c->output_dir, &set));
+  PetscCall(PetscOptionsReal("-t_final", "final time [s]", NULL, c->t_final, &c->t_final, NULL));
+  PetscCall(PetscOptionsReal("-dt", "time step [s]", NULL, c->dt, &c->dt, NULL));
+  PetscCall(PetscOptionsBool("-steady", "solve the steady problem once (inflow at -t_final)", NULL, c->steady, &c->steady, NULL));
+  PetscCall(PetscOptionsInt("-output_every", "write the VTU fields every N steps (0: only at -output_times and the end) [-]", NULL, c->output_every, &c->output_every, NULL));
+  PetscCall(PetscOptionsString("-output_times", "also write the VTU fields at the steps nearest these times, t1,t2,... [s]", NULL, times, times, sizeof times, NULL));
+  PetscCall(PetscOptionsString("-probes", "probe points NAME:x:y,... [m]", NULL, probes, probes, sizeof probes, NULL));
+  PetscCall(PetscOptionsString("-force_boundaries", "boundaries NAME,... whose fluid force is reported (default: interface, or wall without a solid)", NULL, forces, forces, sizeof forces, NULL));
+  PetscCall(PetscOptionsBool("-quiet", "no progress line per step", NULL, c->quiet, &c->quiet, NULL));
+  PetscOptionsEnd();
+  if (!set) PetscCall(PetscSNPrintf(c->output_dir, sizeof c->output_dir, "out/%s", c->case_name));
+
+  PetscCheck(c->dt > 0, comm, PETSC_ERR_USER_INPUT, "-dt must be positive (got %g s)", (double)c->dt);
+  PetscCheck(c->t_final > 0 || c->steady, comm, PETSC_ERR_USER_INPUT, "-t_final (%g s) must be after the start time 0 s", (double)c->t_final);
+  PetscCheck(c->mesh_size_factor > 0, comm, PETSC_ERR_USER_INPUT, "-mesh_size_factor must be positive (got %g)", (double)c->mesh_size_factor);
+  PetscCheck(c->output_every >= 0, comm, PETSC_ERR_USER_INPUT, "-output_every must be non-negative");
+  PetscCall(ParseProbes(comm, probes, c));
+  PetscCall(ParseGeoParams(comm, geo, &c->geo));
+  {
+    char *copy, *save = NULL;
+    PetscCall(PetscStrallocpy(forces, &copy));
+    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+      PetscCheck(c->nforces < FSI_MAX_FORCES, comm, PETSC_ERR_USER_INPUT, "-force_boundaries: at most %d boundaries", FSI_MAX_FORCES);
+      PetscCall(PetscStrncpy(c->forces[c->nforces++], tok, FSI_NAME_LEN));
+    }
+    PetscCall(PetscFree(copy));
+    PetscCall(PetscStrallocpy(times, &copy));
+    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+      char *end;
+      PetscCheck(c->noutput_times < FSI_MAX_OUT_TIMES, comm, PETSC_ERR_USER_INPUT, "-output_times: at most %d times", FSI_MAX_OUT_TIMES);
+      c->output_times[c->noutput_times++] = strtod(tok, &end);
+      PetscCheck(end != tok && *end == 0, comm, PETSC_ERR_USER_INPUT, "-output_times: \"%s\" is not a time in s", tok);
+    }
+    PetscCall(PetscFree(copy));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Options that PETSc reads late (the factorization reads MUMPS controls when it first runs)
+ * are accepted here by prefix. */
+static PetscBool ReadLater(const char *name)
+{
+  static const char *later[] = {"newton_mat_mumps_", "newton_pc_factor_", "fluid_solve_mat_mumps_", "wall_solve_mat_mumps_", "ale_solve_mat_mumps_", "rupture_mat_mumps_", NULL};
+  for (int i = 0; later[i]; i++)
+    if (!strncmp(name, later[i], strlen(later[i]))) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+PetscErrorCode FsiCaseCheckUnusedOptions(MPI_Comm comm)
+{
+  PetscInt N;
+  char   **names, **values;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(NULL, &N, &names, &values));
+  for (PetscInt i = 0; i < N; i++) {
+    if (ReadLater(names[i])) continue;
+    char name[256];
+    PetscCall(PetscStrncpy(name, names[i], sizeof name));
+    PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
+    SETERRQ(comm, PETSC_ERR_USER_INPUT, "unknown option -%s (misspelled, or not used by this case; -help lists the options)", name);
+  }
+  PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiCaseLoadMesh(MPI_Comm comm, const FsiCase *c, FsiMesh *mesh)
+{
+  char        path[PETSC_MAX_PATH_LEN];
+  PetscMPIInt rank;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (c->mesh_file[0]) {
+    PetscCall(FsiMeshCreateFromFile(comm, c->mesh_file, c->mesh_size_factor, &c->geo, mesh));
+    PetscFunctionReturn(0);
+  }
+  /* gmsh reads files only: write the embedded geometry to a private temporary file */
+  PetscCall(PetscStrncpy(path, "/tmp/stenofsi-XXXXXX.geo", sizeof path));
+  if (rank == 0) {
+    int fd = mkstemps(path, 4);
+    PetscCheck(fd >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot create a temporary file for the embedded mesh");
+    ssize_t n = write(fd, stenofsi_embedded_stenosis2d_geo, stenofsi_embedded_stenosis2d_geo_len);
+    close(fd);
+    PetscCheck(n == (ssize_t)stenofsi_embedded_stenosis2d_geo_len, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write the embedded mesh to %s", path);
+  }
+  PetscErrorCode ierr = FsiMeshCreateFromFile(comm, path, c->mesh_size_factor, &c->geo, mesh);
+  if (rank == 0) unlink(path);
+  PetscCall(ierr);
+  if (rank == 0) PetscCall(PetscStrncpy((*mesh)->source, "stenosis2d.geo (embedded)", sizeof((*mesh)->source)));
+  PetscFunctionReturn(0);
+}

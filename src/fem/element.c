@@ -1,0 +1,272 @@
+/* Reference triangle: bases, quadrature, isoparametric map.  See element.h. */
+#include <stenofsi/element.h>
+
+/* Symmetric rules of Dunavant (1985), weights normalised to sum to 1, stored as
+ * (multiplicity, barycentric a, b, c, weight).  Multiplicity 1: the centroid; 3: (a, b, b)
+ * and its rotations; 6: all permutations of (a, b, c). */
+typedef struct {
+  int    mult;
+  double a, b, c, w;
+} Orbit;
+
+static const Orbit rule1[] = {
+  {1, 1.0 / 3, 1.0 / 3, 1.0 / 3, 1.0}
+};
+static const Orbit rule2[] = {
+  {3, 2.0 / 3, 1.0 / 6, 1.0 / 6, 1.0 / 3}
+};
+static const Orbit rule4[] = {
+  {3, 0.108103018168070, 0.445948490915965, 0.445948490915965, 0.223381589678011},
+  {3, 0.816847572980459, 0.091576213509771, 0.091576213509771, 0.109951743655322}
+};
+static const Orbit rule5[] = {
+  {1, 1.0 / 3,           1.0 / 3,           1.0 / 3,           0.225000000000000},
+  {3, 0.059715871789770, 0.470142064105115, 0.470142064105115, 0.132394152788506},
+  {3, 0.797426985353087, 0.101286507323456, 0.101286507323456, 0.125939180544827}
+};
+static const Orbit rule6[] = {
+  {3, 0.501426509658179, 0.249286745170910, 0.249286745170910, 0.116786275726379},
+  {3, 0.873821971016996, 0.063089014491502, 0.063089014491502, 0.050844906370207},
+  {6, 0.053145049844817, 0.310352451033784, 0.636502499121399, 0.082851075618374}
+};
+static const Orbit rule8[] = {
+  {1, 1.0 / 3,           1.0 / 3,           1.0 / 3,           0.144315607677787},
+  {3, 0.081414823414554, 0.459292588292723, 0.459292588292723, 0.095091634267285},
+  {3, 0.658861384496480, 0.170569307751760, 0.170569307751760, 0.103217370534718},
+  {3, 0.898905543365938, 0.050547228317031, 0.050547228317031, 0.032458497623198},
+  {6, 0.008394777409958, 0.263112829634638, 0.728492392955404, 0.027230314174435}
+};
+
+static void AddPoint(FsiQuadrature *q, double l1, double l2, double w)
+{
+  q->xi[q->n][0] = l1;
+  q->xi[q->n][1] = l2;
+  q->w[q->n]     = 0.5 * w;
+  q->n++;
+}
+
+PetscErrorCode FsiQuadratureTriangle(PetscInt degree, FsiQuadrature *q)
+{
+  const Orbit *rule;
+  size_t       norbits;
+
+  PetscFunctionBeginUser;
+  PetscCheck(degree >= 0 && degree <= 8, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "triangle quadrature of degree %" PetscInt_FMT " is not available (0..8)", degree);
+  if (degree <= 1) { rule = rule1; norbits = sizeof rule1 / sizeof rule1[0]; q->degree = 1; }
+  else if (degree == 2) { rule = rule2; norbits = sizeof rule2 / sizeof rule2[0]; q->degree = 2; }
+  else if (degree <= 4) { rule = rule4; norbits = sizeof rule4 / sizeof rule4[0]; q->degree = 4; }
+  else if (degree == 5) { rule = rule5; norbits = sizeof rule5 / sizeof rule5[0]; q->degree = 5; }
+  else if (degree == 6) { rule = rule6; norbits = sizeof rule6 / sizeof rule6[0]; q->degree = 6; }
+  else { rule = rule8; norbits = sizeof rule8 / sizeof rule8[0]; q->degree = 8; }
+  q->n = 0;
+  for (size_t o = 0; o < norbits; o++) {
+    const Orbit *r = &rule[o];
+    if (r->mult == 1) AddPoint(q, r->b, r->c, r->w);
+    else if (r->mult == 3) {
+      /* barycentric (a, b, b), (b, a, b), (b, b, a); xi = (l1, l2) */
+      AddPoint(q, r->b, r->b, r->w);
+      AddPoint(q, r->a, r->b, r->w);
+      AddPoint(q, r->b, r->a, r->w);
+    } else {
+      const double l[3] = {r->a, r->b, r->c};
+      const int    perm[6][3] = {
+        {0, 1, 2},
+        {0, 2, 1},
+        {1, 0, 2},
+        {1, 2, 0},
+        {2, 0, 1},
+        {2, 1, 0}
+      };
+      for (int p = 0; p < 6; p++) AddPoint(q, l[perm[p][1]], l[perm[p][2]], r->w);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiQuadratureLineGauss(PetscInt n, FsiQuadratureLine *q)
+{
+  PetscReal x[5], w[5]; /* on [-1, 1] */
+
+  PetscFunctionBeginUser;
+  PetscCheck(n >= 1 && n <= 5, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Gauss rule with %" PetscInt_FMT " points is not available (1..5)", n);
+  switch (n) {
+  case 1:
+    x[0] = 0; w[0] = 2;
+    break;
+  case 2:
+    x[0] = -1 / PetscSqrtReal(3); x[1] = -x[0]; w[0] = w[1] = 1;
+    break;
+  case 3:
+    x[0] = -PetscSqrtReal(0.6); x[1] = 0; x[2] = -x[0];
+    w[0] = w[2] = 5.0 / 9; w[1] = 8.0 / 9;
+    break;
+  case 4: {
+    PetscReal a = PetscSqrtReal(3.0 / 7 - 2.0 / 7 * PetscSqrtReal(1.2)), b = PetscSqrtReal(3.0 / 7 + 2.0 / 7 * PetscSqrtReal(1.2));
+    x[0] = -b; x[1] = -a; x[2] = a; x[3] = b;
+    w[1] = w[2] = (18 + PetscSqrtReal(30)) / 36;
+    w[0] = w[3] = (18 - PetscSqrtReal(30)) / 36;
+  } break;
+  default: {
+    PetscReal a = PetscSqrtReal(5 - 2 * PetscSqrtReal(10.0 / 7)) / 3, b = PetscSqrtReal(5 + 2 * PetscSqrtReal(10.0 / 7)) / 3;
+    x[0] = -b; x[1] = -a; x[2] = 0; x[3] = a; x[4] = b;
+    w[2] = 128.0 / 225;
+    w[1] = w[3] = (322 + 13 * PetscSqrtReal(70)) / 900;
+    w[0] = w[4] = (322 - 13 * PetscSqrtReal(70)) / 900;
+  } break;
+  }
+  q->n = n;
+  for (PetscInt i = 0; i < n; i++) {
+    q->s[i] = 0.5 * (x[i] + 1);
+    q->w[i] = 0.5 * w[i];
+  }
+  PetscFunctionReturn(0);
+}
+
+void FsiP2Basis(const PetscReal xi[2], PetscReal N[FSI_P2_NB], PetscReal dN[FSI_P2_NB][2])
+{
+  const PetscReal l0 = 1 - xi[0] - xi[1], l1 = xi[0], l2 = xi[1];
+  if (N) {
+    N[0] = l0 * (2 * l0 - 1);
+    N[1] = l1 * (2 * l1 - 1);
+    N[2] = l2 * (2 * l2 - 1);
+    N[3] = 4 * l0 * l1;
+    N[4] = 4 * l1 * l2;
+    N[5] = 4 * l2 * l0;
+  }
+  if (dN) {
+    /* dl0 = (-1, -1), dl1 = (1, 0), dl2 = (0, 1) */
+    dN[0][0] = -(4 * l0 - 1);
+    dN[0][1] = -(4 * l0 - 1);
+    dN[1][0] = 4 * l1 - 1;
+    dN[1][1] = 0;
+    dN[2][0] = 0;
+    dN[2][1] = 4 * l2 - 1;
+    dN[3][0] = 4 * (l0 - l1);
+    dN[3][1] = -4 * l1;
+    dN[4][0] = 4 * l2;
+    dN[4][1] = 4 * l1;
+    dN[5][0] = -4 * l2;
+    dN[5][1] = 4 * (l0 - l2);
+  }
+}
+
+void FsiP1Basis(const PetscReal xi[2], PetscReal N[FSI_P1_NB], PetscReal dN[FSI_P1_NB][2])
+{
+  if (N) {
+    N[0] = 1 - xi[0] - xi[1];
+    N[1] = xi[0];
+    N[2] = xi[1];
+  }
+  if (dN) {
+    dN[0][0] = -1;
+    dN[0][1] = -1;
+    dN[1][0] = 1;
+    dN[1][1] = 0;
+    dN[2][0] = 0;
+    dN[2][1] = 1;
+  }
+}
+
+void FsiP2NodeCoordinates(PetscInt a, PetscReal xi[2])
+{
+  static const PetscReal c[6][2] = {
+    {0,   0  },
+    {1,   0  },
+    {0,   1  },
+    {0.5, 0  },
+    {0.5, 0.5},
+    {0,   0.5}
+  };
+  xi[0] = c[a][0];
+  xi[1] = c[a][1];
+}
+
+void FsiEdgePoint(PetscInt e, PetscReal s, PetscReal xi[2], PetscReal dxi_ds[2])
+{
+  switch (e) {
+  case 0:
+    xi[0] = s; xi[1] = 0; dxi_ds[0] = 1; dxi_ds[1] = 0;
+    break;
+  case 1:
+    xi[0] = 1 - s; xi[1] = s; dxi_ds[0] = -1; dxi_ds[1] = 1;
+    break;
+  default:
+    xi[0] = 0; xi[1] = 1 - s; dxi_ds[0] = 0; dxi_ds[1] = -1;
+    break;
+  }
+}
+
+void FsiEdgeNodes(PetscInt e, PetscInt nodes[3])
+{
+  static const PetscInt en[3][3] = {
+    {0, 1, 3},
+    {1, 2, 4},
+    {2, 0, 5}
+  };
+  nodes[0] = en[e][0];
+  nodes[1] = en[e][1];
+  nodes[2] = en[e][2];
+}
+
+void FsiElementMap(const PetscReal xe[FSI_P2_NB][2], const PetscReal dN[FSI_P2_NB][2], PetscReal Jac[2][2], PetscReal *detJ, PetscReal invJ[2][2])
+{
+  Jac[0][0] = Jac[0][1] = Jac[1][0] = Jac[1][1] = 0;
+  for (PetscInt a = 0; a < FSI_P2_NB; a++)
+    for (PetscInt i = 0; i < 2; i++)
+      for (PetscInt j = 0; j < 2; j++) Jac[i][j] += xe[a][i] * dN[a][j];
+  const PetscReal det = Jac[0][0] * Jac[1][1] - Jac[0][1] * Jac[1][0];
+  *detJ               = det;
+  if (invJ) {
+    invJ[0][0] = Jac[1][1] / det;
+    invJ[0][1] = -Jac[0][1] / det;
+    invJ[1][0] = -Jac[1][0] / det;
+    invJ[1][1] = Jac[0][0] / det;
+  }
+}
+
+void FsiElementGradients(PetscInt nb, const PetscReal dN[][2], const PetscReal invJ[2][2], PetscReal dNx[][2])
+{
+  for (PetscInt a = 0; a < nb; a++)
+    for (PetscInt d = 0; d < 2; d++) dNx[a][d] = dN[a][0] * invJ[0][d] + dN[a][1] * invJ[1][d];
+}
+
+void FsiElementPoint(const PetscReal xe[FSI_P2_NB][2], const PetscReal xi[2], PetscReal X[2])
+{
+  PetscReal N[FSI_P2_NB];
+  FsiP2Basis(xi, N, NULL);
+  X[0] = X[1] = 0;
+  for (PetscInt a = 0; a < FSI_P2_NB; a++) {
+    X[0] += N[a] * xe[a][0];
+    X[1] += N[a] * xe[a][1];
+  }
+}
+
+PetscBool FsiElementLocate(const PetscReal xe[FSI_P2_NB][2], const PetscReal X[2], PetscReal tol, PetscReal xi[2])
+{
+  xi[0] = xi[1] = 1.0 / 3;
+  for (PetscInt it = 0; it < 30; it++) {
+    PetscReal Y[2], N[FSI_P2_NB], dN[FSI_P2_NB][2], Jac[2][2], invJ[2][2], det;
+    FsiP2Basis(xi, N, dN);
+    FsiElementPoint(xe, xi, Y);
+    FsiElementMap(xe, dN, Jac, &det, invJ);
+    if (det == 0) return PETSC_FALSE;
+    const PetscReal r0 = X[0] - Y[0], r1 = X[1] - Y[1];
+    const PetscReal d0 = invJ[0][0] * r0 + invJ[0][1] * r1, d1 = invJ[1][0] * r0 + invJ[1][1] * r1;
+    xi[0] += d0;
+    xi[1] += d1;
+    if (PetscAbsReal(d0) + PetscAbsReal(d1) < 1e-14) break;
+    if (PetscAbsReal(xi[0]) > 10 || PetscAbsReal(xi[1]) > 10) return PETSC_FALSE; /* far outside */
+  }
+  return (PetscBool)(xi[0] >= -tol && xi[1] >= -tol && xi[0] + xi[1] <= 1 + tol);
+}
+
+PetscErrorCode FsiTabulationCreate(PetscInt degree, FsiTabulation *tab)
+{
+  PetscFunctionBeginUser;
+  PetscCall(FsiQuadratureTriangle(degree, &tab->q));
+  for (PetscInt k = 0; k < tab->q.n; k++) {
+    FsiP2Basis(tab->q.xi[k], tab->N2[k], tab->dN2[k]);
+    FsiP1Basis(tab->q.xi[k], tab->N1[k], tab->dN1[k]);
+  }
+  PetscFunctionReturn(0);
+}

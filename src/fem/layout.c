@@ -1,0 +1,360 @@
+/* Unknown layout, boundary roles and strong rows.  See layout.h. */
+#include <stenofsi/layout.h>
+#include <stenofsi/element.h>
+
+const char *const FsiFieldNames[] = {"v", "p", "xi", "p_hs"};
+
+#define KIND_FLUID (1 << FSI_REGION_FLUID)
+#define KIND_SOLID (1 << FSI_REGION_SOLID)
+
+static PetscErrorCode MarkBoundary(FsiMesh mesh, const char *name, PetscInt role, PetscInt *roles, PetscBool *found)
+{
+  PetscInt b;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshFindBoundary(mesh, name, &b));
+  if (found) *found = (PetscBool)(b >= 0);
+  if (b < 0) PetscFunctionReturn(0);
+  for (PetscInt i = 0; i < mesh->boundaries[b].nnodes; i++) roles[mesh->boundaries[b].nodes[i]] |= role;
+  PetscFunctionReturn(0);
+}
+
+/* Every edge on the boundary of the fluid region needs a role: its midpoint node is on
+ * that edge alone, so its flags say which named boundaries hold the edge. */
+static PetscErrorCode CheckFluidBoundary(FsiMesh mesh, const PetscInt *roles)
+{
+  const PetscInt fluid_roles = FSI_ROLE_INLET | FSI_ROLE_OUTLET | FSI_ROLE_WALL | FSI_ROLE_INTERFACE | FSI_ROLE_DIRICHLET | FSI_ROLE_TRACTION;
+
+  PetscFunctionBeginUser;
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    if (mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    for (PetscInt e = 0; e < 3; e++) {
+      PetscInt nb = mesh->cell_neighbors[3 * c + e], en[3];
+      if (nb >= 0 && mesh->regions[mesh->cell_region[nb]].kind == FSI_REGION_FLUID) continue;
+      FsiEdgeNodes(e, en);
+      PetscInt mid = mesh->cells[6 * c + en[2]];
+      PetscCheck(roles[mid] & fluid_roles, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "mesh %s: the fluid boundary near (%g, %g) belongs to none of the boundaries inlet, outlet, wall, interface (name it with a physical curve)", mesh->source, (double)mesh->x[2 * mid], (double)mesh->x[2 * mid + 1]);
+      if (nb >= 0) PetscCheck(roles[mid] & FSI_ROLE_INTERFACE, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: fluid and solid meet near (%g, %g) outside the boundary named \"interface\"", mesh->source, (double)mesh->x[2 * mid], (double)mesh->x[2 * mid + 1]);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+typedef struct {
+  PetscInt      n, cap;
+  FsiStrongRow *r;
+} StrongList;
+
+static PetscErrorCode StrongPush(StrongList *l, FsiStrongRow row)
+{
+  PetscFunctionBeginUser;
+  if (l->n == l->cap) {
+    PetscInt      cap = l->cap ? 2 * l->cap : 256;
+    FsiStrongRow *r;
+    PetscCall(PetscMalloc1(cap, &r));
+    if (l->n) PetscCall(PetscArraycpy(r, l->r, l->n));
+    PetscCall(PetscFree(l->r));
+    l->r   = r;
+    l->cap = cap;
+  }
+  l->r[l->n++] = row;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode NumberDofs(FsiLayout L, const PetscBool *phs_node)
+{
+  FsiMesh   mesh = L->mesh;
+  PetscInt *order, next = 0;
+
+  PetscFunctionBeginUser;
+  /* nodes in owner order (stable), so that each rank's dofs are contiguous */
+  PetscCall(PetscMalloc1(mesh->nnodes, &order));
+  for (PetscInt n = 0; n < mesh->nnodes; n++) order[n] = n;
+  {
+    PetscInt *key;
+    PetscCall(PetscMalloc1(mesh->nnodes, &key));
+    for (PetscInt n = 0; n < mesh->nnodes; n++) key[n] = L->part->node_owner[n] * mesh->nnodes + n;
+    PetscCheck(mesh->nnodes <= PETSC_MAX_INT / PetscMax(1, L->part->size), PETSC_COMM_SELF, PETSC_ERR_SUP, "mesh too large for 32-bit keys");
+    PetscCall(PetscSortIntWithArray(mesh->nnodes, key, order));
+    PetscCall(PetscFree(key));
+  }
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
+    PetscCall(PetscMalloc1(mesh->nnodes, &L->dof[f]));
+    for (PetscInt n = 0; n < mesh->nnodes; n++) L->dof[f][n] = -1;
+    L->ncount[f] = 0;
+  }
+  L->rstart = -1;
+  L->rend   = -1;
+  for (PetscInt k = 0; k < mesh->nnodes; k++) {
+    PetscInt n = order[k];
+    if (L->part->node_owner[n] == L->part->rank && L->rstart < 0) L->rstart = next;
+    PetscBool fluid = (PetscBool)((mesh->node_kinds[n] & KIND_FLUID) != 0);
+    if (L->active[FSI_FIELD_V] && fluid) {
+      L->dof[FSI_FIELD_V][n] = next;
+      next += 2;
+    }
+    if (L->active[FSI_FIELD_P] && fluid && mesh->is_vertex[n]) L->dof[FSI_FIELD_P][n] = next++;
+    if (L->active[FSI_FIELD_XI]) {
+      L->dof[FSI_FIELD_XI][n] = next;
+      next += 2;
+    }
+    if (L->active[FSI_FIELD_PHS] && phs_node[n]) L->dof[FSI_FIELD_PHS][n] = next++;
+    if (L->part->node_owner[n] == L->part->rank) L->rend = next;
+  }
+  L->N = next;
+  if (L->rstart < 0) L->rstart = L->rend = 0; /* a rank without nodes */
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++)
+    for (PetscInt n = 0; n < mesh->nnodes; n++)
+      if (L->dof[f][n] >= 0) L->ncount[f] += L->ncomp[f];
+  PetscCall(PetscFree(order));
+
+  PetscInt nown = L->rend - L->rstart;
+  PetscCall(PetscMalloc1(nown + 1, &L->owned_field));
+  PetscCall(PetscMalloc1(nown + 1, &L->owned_node));
+  for (PetscInt n = 0; n < mesh->nnodes; n++)
+    for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
+      PetscInt d = L->dof[f][n];
+      if (d < L->rstart || d >= L->rend) continue;
+      for (PetscInt c = 0; c < L->ncomp[f]; c++) {
+        L->owned_field[d - L->rstart + c] = f;
+        L->owned_node[d - L->rstart + c]  = n;
+      }
+    }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode AssignRows(FsiLayout L, StrongList *strong)
+{
+  FsiMesh mesh = L->mesh;
+
+  PetscFunctionBeginUser;
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
+    PetscCall(PetscMalloc1(mesh->nnodes, &L->row_fluid[f]));
+    PetscCall(PetscMalloc1(mesh->nnodes, &L->row_solid[f]));
+    for (PetscInt n = 0; n < mesh->nnodes; n++) L->row_fluid[f][n] = L->row_solid[f][n] = -1;
+  }
+  for (PetscInt n = 0; n < mesh->nnodes; n++) {
+    const PetscInt  role  = L->roles[n];
+    const PetscBool solid = (PetscBool)((mesh->node_kinds[n] & KIND_SOLID) != 0);
+    const PetscBool owned = (PetscBool)(L->part->node_owner[n] == L->part->rank);
+    const PetscInt  dv = L->dof[FSI_FIELD_V][n], dxi = L->dof[FSI_FIELD_XI][n];
+    PetscBool       xi_fixed = PETSC_FALSE;
+
+    /* mesh displacement: fixed on wall_fixed (solid nodes) and on every fluid boundary
+     * other than the interface (fluid-only nodes) */
+    if (dxi >= 0) {
+      if (solid) xi_fixed = (PetscBool)((role & FSI_ROLE_WALL_FIXED) != 0);
+      else xi_fixed = (PetscBool)((role & (FSI_ROLE_INLET | FSI_ROLE_OUTLET | FSI_ROLE_WALL | FSI_ROLE_INTERFACE | FSI_ROLE_DIRICHLET | FSI_ROLE_TRACTION)) != 0);
+      if (xi_fixed) {
+        if (owned)
+          for (PetscInt c = 0; c < 2; c++) PetscCall(StrongPush(strong, (FsiStrongRow){dxi + c, FSI_STRONG_ZERO, n, c, -1, -1}));
+      } else if (solid) L->row_solid[FSI_FIELD_XI][n] = dxi;
+      else L->row_fluid[FSI_FIELD_XI][n] = dxi;
+    }
+    if (dv >= 0) {
+      FsiStrongKind kind = FSI_STRONG_ZERO;
+      PetscInt      bc   = -1;
+      PetscBool     strong_v = PETSC_TRUE;
+      if (role & FSI_ROLE_WALL) kind = FSI_STRONG_ZERO;
+      else if ((role & FSI_ROLE_INTERFACE) && solid && dxi >= 0) {
+        kind                           = FSI_STRONG_KINEMATIC;
+        L->row_fluid[FSI_FIELD_V][n]   = xi_fixed ? -1 : dxi; /* stress balance into the wall rows */
+      } else if (role & FSI_ROLE_INTERFACE) kind = FSI_STRONG_ZERO; /* rigid interface without a wall */
+      else if (role & FSI_ROLE_INLET) {
+        kind = FSI_STRONG_DIRICHLET;
+        bc   = 0;
+      } else if (role & FSI_ROLE_DIRICHLET) {
+        kind = FSI_STRONG_DIRICHLET;
+        bc   = -2; /* resolved below from the boundary that holds the node */
+      } else strong_v = PETSC_FALSE;
+      if (!strong_v) L->row_fluid[FSI_FIELD_V][n] = dv;
+      else if (owned)
+        for (PetscInt c = 0; c < 2; c++) PetscCall(StrongPush(strong, (FsiStrongRow){dv + c, kind, n, c, kind == FSI_STRONG_KINEMATIC ? dxi + c : -1, bc}));
+    }
+    if (L->dof[FSI_FIELD_P][n] >= 0) L->row_fluid[FSI_FIELD_P][n] = L->dof[FSI_FIELD_P][n];
+    if (L->dof[FSI_FIELD_PHS][n] >= 0) L->row_solid[FSI_FIELD_PHS][n] = L->dof[FSI_FIELD_PHS][n];
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode BuildLocal(FsiLayout L)
+{
+  FsiMesh   mesh = L->mesh;
+  PetscInt *mark, n = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(L->N + 1, &L->global_to_local));
+  PetscCall(PetscCalloc1(L->N + 1, &mark));
+  for (PetscInt d = L->rstart; d < L->rend; d++) mark[d] = 1;
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    if (L->part->cell_owner[c] != L->part->rank) continue;
+    for (PetscInt a = 0; a < 6; a++) {
+      PetscInt node = mesh->cells[6 * c + a];
+      for (PetscInt f = 0; f < FSI_NFIELDS; f++)
+        if (L->dof[f][node] >= 0)
+          for (PetscInt k = 0; k < L->ncomp[f]; k++) mark[L->dof[f][node] + k] = 1;
+    }
+  }
+  for (PetscInt d = 0; d < L->N; d++) n += mark[d];
+  L->nlocal = n;
+  PetscCall(PetscMalloc1(n + 1, &L->local_to_global));
+  n = 0;
+  for (PetscInt d = 0; d < L->N; d++) {
+    L->global_to_local[d] = mark[d] ? n : -1;
+    if (mark[d]) L->local_to_global[n++] = d;
+  }
+  PetscCall(PetscFree(mark));
+
+  PetscCall(VecCreateMPI(L->comm, L->rend - L->rstart, L->N, &L->global_template));
+  PetscCall(VecCreateSeq(PETSC_COMM_SELF, L->nlocal, &L->local_template));
+  IS from;
+  PetscCall(ISCreateGeneral(PETSC_COMM_SELF, L->nlocal, L->local_to_global, PETSC_COPY_VALUES, &from));
+  PetscCall(VecScatterCreate(L->global_template, from, L->local_template, NULL, &L->scatter));
+  PetscCall(ISDestroy(&from));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiLayoutCreate(MPI_Comm comm, FsiMesh mesh, const FsiMeshPartition *part, const FsiLayoutOptions *opt, FsiLayout *layout)
+{
+  FsiLayout  L;
+  StrongList strong = {0};
+  PetscBool *phs_node;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&L));
+  L->comm   = comm;
+  L->mesh   = mesh;
+  L->part   = part;
+  L->ncomp[FSI_FIELD_V] = L->ncomp[FSI_FIELD_XI] = 2;
+  L->ncomp[FSI_FIELD_P] = L->ncomp[FSI_FIELD_PHS] = 1;
+  const PetscBool has_fluid = FsiMeshHasKind(mesh, FSI_REGION_FLUID), has_solid = FsiMeshHasKind(mesh, FSI_REGION_SOLID);
+  L->active[FSI_FIELD_V] = L->active[FSI_FIELD_P] = has_fluid;
+  L->active[FSI_FIELD_XI]                         = (PetscBool)(has_solid || opt->force_mesh_motion);
+  PetscCall(PetscCalloc1(mesh->nnodes, &phs_node));
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    PetscInt r = mesh->cell_region[c];
+    if (mesh->regions[r].kind == FSI_REGION_SOLID && opt->region_incompressible && opt->region_incompressible[r]) {
+      for (PetscInt a = 0; a < 3; a++) phs_node[mesh->cells[6 * c + a]] = PETSC_TRUE;
+      L->active[FSI_FIELD_PHS] = PETSC_TRUE;
+    }
+  }
+
+  /* roles by boundary name */
+  PetscCall(PetscCalloc1(mesh->nnodes, &L->roles));
+  PetscCall(MarkBoundary(mesh, "inlet", FSI_ROLE_INLET, L->roles, NULL));
+  PetscCall(MarkBoundary(mesh, "outlet", FSI_ROLE_OUTLET, L->roles, NULL));
+  PetscCall(MarkBoundary(mesh, "wall", FSI_ROLE_WALL, L->roles, NULL));
+  PetscCall(MarkBoundary(mesh, "interface", FSI_ROLE_INTERFACE, L->roles, NULL));
+  PetscCall(MarkBoundary(mesh, "wall_fixed", FSI_ROLE_WALL_FIXED, L->roles, NULL));
+  for (PetscInt i = 0; i < opt->ndirichlet; i++) {
+    PetscBool found;
+    PetscCall(MarkBoundary(mesh, opt->dirichlet[i], FSI_ROLE_DIRICHLET, L->roles, &found));
+    PetscCheck(found, comm, PETSC_ERR_USER_INPUT, "mesh %s has no boundary named \"%s\"", mesh->source, opt->dirichlet[i]);
+  }
+  L->ntraction = opt->ntraction;
+  for (PetscInt i = 0; i < opt->ntraction; i++) {
+    PetscBool found;
+    PetscCall(MarkBoundary(mesh, opt->traction[i], FSI_ROLE_TRACTION, L->roles, &found));
+    PetscCheck(found, comm, PETSC_ERR_USER_INPUT, "mesh %s has no boundary named \"%s\"", mesh->source, opt->traction[i]);
+    PetscCall(PetscStrncpy(L->traction_name[i], opt->traction[i], FSI_NAME_LEN));
+  }
+  if (has_fluid) PetscCall(CheckFluidBoundary(mesh, L->roles));
+
+  PetscCall(NumberDofs(L, phs_node));
+  PetscCall(PetscFree(phs_node));
+  PetscCall(AssignRows(L, &strong));
+
+  /* resolve the condition index of extra Dirichlet rows: the first listed boundary holding the node */
+  for (PetscInt i = 0; i < strong.n; i++) {
+    if (strong.r[i].bc != -2) continue;
+    for (PetscInt k = 0; k < opt->ndirichlet && strong.r[i].bc == -2; k++) {
+      PetscInt b;
+      PetscCall(FsiMeshFindBoundary(mesh, opt->dirichlet[k], &b));
+      PetscInt loc;
+      PetscCall(PetscFindInt(strong.r[i].node, mesh->boundaries[b].nnodes, mesh->boundaries[b].nodes, &loc));
+      if (loc >= 0) strong.r[i].bc = k + 1;
+    }
+  }
+  L->nstrong = strong.n;
+  L->strong  = strong.r;
+  PetscCall(BuildLocal(L));
+  *layout = L;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiLayoutDestroy(FsiLayout *layout)
+{
+  PetscFunctionBeginUser;
+  if (!*layout) PetscFunctionReturn(0);
+  FsiLayout L = *layout;
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
+    PetscCall(PetscFree(L->dof[f]));
+    PetscCall(PetscFree(L->row_fluid[f]));
+    PetscCall(PetscFree(L->row_solid[f]));
+  }
+  PetscCall(PetscFree(L->roles));
+  PetscCall(PetscFree(L->owned_field));
+  PetscCall(PetscFree(L->owned_node));
+  PetscCall(PetscFree(L->strong));
+  PetscCall(PetscFree(L->local_to_global));
+  PetscCall(PetscFree(L->global_to_local));
+  PetscCall(VecScatterDestroy(&L->scatter));
+  PetscCall(VecDestroy(&L->global_template));
+  PetscCall(VecDestroy(&L->local_template));
+  PetscCall(PetscFree(*layout));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiLayoutCreateGlobalVector(FsiLayout layout, Vec *v)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(layout->global_template, v));
+  PetscCall(VecZeroEntries(*v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiLayoutCreateLocalVector(FsiLayout layout, Vec *v)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(layout->local_template, v));
+  PetscCall(VecZeroEntries(*v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiLayoutGlobalToLocal(FsiLayout layout, Vec global, Vec local)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecScatterBegin(layout->scatter, global, local, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(layout->scatter, global, local, INSERT_VALUES, SCATTER_FORWARD));
+  PetscFunctionReturn(0);
+}
+
+/* Owned dofs of the given fields at nodes whose kinds intersect region_kind_mask
+ * (1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID, or both; 0 means any node). */
+PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt region_kind_mask, IS *is)
+{
+  PetscInt *idx, n = 0, nown = layout->rend - layout->rstart;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(nown + 1, &idx));
+  for (PetscInt i = 0; i < nown; i++) {
+    PetscBool take = PETSC_FALSE;
+    for (PetscInt k = 0; k < nfields; k++)
+      if (layout->owned_field[i] == (PetscInt)fields[k]) take = PETSC_TRUE;
+    if (take && region_kind_mask && !(layout->mesh->node_kinds[layout->owned_node[i]] & region_kind_mask)) take = PETSC_FALSE;
+    if (take) idx[n++] = layout->rstart + i;
+  }
+  PetscCall(ISCreateGeneral(layout->comm, n, idx, PETSC_OWN_POINTER, is));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiLayoutView(FsiLayout layout)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscPrintf(layout->comm, "unknowns: %" PetscInt_FMT " (", layout->N));
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++)
+    if (layout->active[f]) PetscCall(PetscPrintf(layout->comm, " %s %" PetscInt_FMT, FsiFieldNames[f], layout->ncount[f]));
+  PetscCall(PetscPrintf(layout->comm, " )\n"));
+  PetscFunctionReturn(0);
+}

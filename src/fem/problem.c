@@ -1,0 +1,277 @@
+/* The problem object: parameters from options, set-up of the layout and boundary data,
+ * the state of the time step.  Assembly is in assemble.c. */
+#include <stenofsi/problem.h>
+
+const char *const FsiWaveforms[]     = {"paper", "constant", "ramp", "FsiWaveform", "FSI_WAVEFORM_", NULL};
+const char *const FsiJacobianTypes[] = {"analytic", "fd", "FsiJacobianType", "FSI_JACOBIAN_", NULL};
+
+PetscErrorCode FsiProblemCreate(MPI_Comm comm, FsiMesh mesh, FsiProblem *prob_out)
+{
+  FsiProblem prob;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&prob));
+  prob->comm              = comm;
+  prob->mesh              = mesh;
+  prob->quadrature_degree = 5;
+  prob->fd_relative_step  = 1e-6;
+  /* defaults: the paper's blood (paper-case.md) */
+  prob->visc = (FsiViscosityParams){.kind = FSI_VISCOSITY_CARREAU, .mu = 0.00345, .mu0 = 0.056, .mu_inf = 0.00345, .lambda = 3.313, .n = 0.3568, .shift_rate = 1e-3, .shift_exponent = 0.2, .mu_hat_first = 0.056, .mu_hat_start = 0.035, .window = 5};
+  prob->fluid = (FsiFluidParams){.rho = 1056, .dt = 0.01, .visc = &prob->visc};
+  prob->inlet = (FsiInlet){.waveform = FSI_WAVEFORM_PAPER, .peak = 0.05, .period = 1.0, .ramp_time = 1.0};
+  prob->ale   = (FsiAleParams){.stiffening = FSI_ALE_UNIFORM, .exponent = 1.0};
+  PetscCall(PetscMalloc1(mesh->nregions, &prob->solid));
+  PetscCall(PetscCalloc1(mesh->nregions, &prob->region_incompressible));
+  for (PetscInt r = 0; r < mesh->nregions; r++) /* the paper's wall */
+    prob->solid[r] = (FsiSolidParams){.law = FSI_SOLID_PAPER, .C0 = 1.1e6, .C1 = 1.0e6, .C2 = 1.1e6, .mu = 1e6, .E = 1.4e6, .nu = 0.4, .rho = 1000};
+  prob->mask = (FsiAssemblyMask){PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE};
+  prob->dt   = 0.01;
+  *prob_out  = prob;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemSetFromOptions(FsiProblem prob)
+{
+  PetscInt waveform = (PetscInt)prob->inlet.waveform, jac = (PetscInt)prob->jacobian_type;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiViscositySetFromOptions(&prob->visc));
+  PetscOptionsBegin(prob->comm, NULL, "Blood flow", NULL);
+  PetscCall(PetscOptionsReal("-fluid_rho", "blood density [kg/m^3]", NULL, prob->fluid.rho, &prob->fluid.rho, NULL));
+  PetscCall(PetscOptionsReal("-fluid_pressure_penalty", "small penalty eps on the fluid pressure, - int eps p q [1/(Pa s)]; 0 = off", NULL, prob->fluid.pressure_penalty, &prob->fluid.pressure_penalty, NULL));
+  PetscCall(PetscOptionsEList("-inlet_waveform", "inflow waveform U(t): paper (U_peak sin^2(2 pi t/T) in the first half period), constant, or ramp (cosine ramp to U_peak)", NULL, FsiWaveforms, 3, FsiWaveforms[waveform], &waveform, NULL));
+  prob->inlet.waveform = (FsiWaveform)waveform;
+  PetscCall(PetscOptionsReal("-inlet_peak", "peak of the parabolic inlet profile, U_peak [m/s]", NULL, prob->inlet.peak, &prob->inlet.peak, NULL));
+  PetscCall(PetscOptionsReal("-inlet_period", "period T of the paper waveform [s]", NULL, prob->inlet.period, &prob->inlet.period, NULL));
+  PetscCall(PetscOptionsReal("-inlet_ramp_time", "duration of the ramp waveform [s]", NULL, prob->inlet.ramp_time, &prob->inlet.ramp_time, NULL));
+  PetscCall(PetscOptionsInt("-fem_quadrature_degree", "degree of the triangle quadrature rule (1, 2, 4, 5, 6, 8) [-]", NULL, prob->quadrature_degree, &prob->quadrature_degree, NULL));
+  PetscCall(PetscOptionsEList("-jacobian", "Jacobian: analytic (exact derivatives) or fd (element-wise central differences, for checking)", NULL, FsiJacobianTypes, 2, FsiJacobianTypes[jac], &jac, NULL));
+  prob->jacobian_type = (FsiJacobianType)jac;
+  PetscCall(PetscOptionsReal("-jacobian_fd_step", "relative step of the finite-difference Jacobian [-]", NULL, prob->fd_relative_step, &prob->fd_relative_step, NULL));
+  PetscOptionsEnd();
+  PetscCheck(prob->fluid.rho > 0, prob->comm, PETSC_ERR_USER_INPUT, "-fluid_rho must be positive (got %g kg/m^3)", (double)prob->fluid.rho);
+  PetscCheck(prob->fluid.pressure_penalty >= 0, prob->comm, PETSC_ERR_USER_INPUT, "-fluid_pressure_penalty must be non-negative");
+  PetscCheck(prob->inlet.peak >= 0, prob->comm, PETSC_ERR_USER_INPUT, "-inlet_peak must be non-negative (got %g m/s)", (double)prob->inlet.peak);
+  PetscCheck(prob->inlet.period > 0 && prob->inlet.ramp_time > 0, prob->comm, PETSC_ERR_USER_INPUT, "-inlet_period and -inlet_ramp_time must be positive");
+  PetscCheck(prob->fd_relative_step > 0, prob->comm, PETSC_ERR_USER_INPUT, "-jacobian_fd_step must be positive");
+
+  /* wall laws: -solid_* for every solid region, -<region>_solid_* overrides for a region
+   * not named "solid" */
+  FsiSolidParams base = prob->solid[0];
+  PetscBool      any  = PETSC_FALSE;
+  for (PetscInt r = 0; r < prob->mesh->nregions; r++) any = (PetscBool)(any || prob->mesh->regions[r].kind == FSI_REGION_SOLID);
+  if (any) PetscCall(FsiSolidSetFromOptions(NULL, &base));
+  for (PetscInt r = 0; r < prob->mesh->nregions; r++) {
+    if (prob->mesh->regions[r].kind != FSI_REGION_SOLID) continue;
+    PetscBool is_solid;
+    prob->solid[r] = base;
+    PetscCall(PetscStrcmp(prob->mesh->regions[r].name, "solid", &is_solid));
+    if (!is_solid) {
+      char prefix[FSI_NAME_LEN + 2];
+      PetscCall(PetscSNPrintf(prefix, sizeof prefix, "%s_", prob->mesh->regions[r].name));
+      PetscCall(FsiSolidSetFromOptions(prefix, &prob->solid[r]));
+    }
+  }
+  PetscCall(FsiAleSetFromOptions(&prob->ale));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode InletVelocityBC(void *ctx, const PetscReal X[2], PetscReal t, PetscReal v[2])
+{
+  PetscFunctionBeginUser;
+  PetscCall(FsiInletVelocity((const FsiInlet *)ctx, X, t, v));
+  PetscFunctionReturn(0);
+}
+
+/* The inlet's extent and inward direction, from its segments and their fluid cells. */
+static PetscErrorCode SetUpInlet(FsiProblem prob)
+{
+  const FsiMesh mesh = prob->mesh;
+  PetscInt      b;
+  PetscReal     n[2] = {0, 0};
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshFindBoundary(mesh, "inlet", &b));
+  prob->inlet.present = (PetscBool)(b >= 0 && prob->layout->active[FSI_FIELD_V]);
+  if (!prob->inlet.present) PetscFunctionReturn(0);
+  const FsiBoundary *bd = &mesh->boundaries[b];
+  for (PetscInt f = 0; f < bd->nfacets; f++) {
+    PetscInt        c = bd->facet_cell[2 * f], e = bd->facet_edge[2 * f], en[3];
+    FsiEdgeNodes(e, en);
+    const PetscReal *xa = &mesh->x[2 * mesh->cells[6 * c + en[0]]], *xb = &mesh->x[2 * mesh->cells[6 * c + en[1]]];
+    n[0] += xb[1] - xa[1]; /* outward normal (unnormalised) of a counter-clockwise cell edge */
+    n[1] -= xb[0] - xa[0];
+  }
+  PetscReal nn = PetscSqrtReal(n[0] * n[0] + n[1] * n[1]);
+  PetscCheck(nn > 0, prob->comm, PETSC_ERR_USER_INPUT, "boundary \"inlet\" has no length");
+  n[0] /= nn;
+  n[1] /= nn;
+  PetscReal t[2] = {-n[1], n[0]}, smin = PETSC_MAX_REAL, smax = -PETSC_MAX_REAL, origin[2] = {0, 0}, dev = 0;
+  for (PetscInt i = 0; i < bd->nnodes; i++) {
+    const PetscReal *x = &mesh->x[2 * bd->nodes[i]];
+    PetscReal        s = x[0] * t[0] + x[1] * t[1];
+    if (s < smin) {
+      smin      = s;
+      origin[0] = x[0];
+      origin[1] = x[1];
+    }
+    smax = PetscMax(smax, s);
+  }
+  for (PetscInt i = 0; i < bd->nnodes; i++) {
+    const PetscReal *x = &mesh->x[2 * bd->nodes[i]];
+    dev                = PetscMax(dev, PetscAbsReal((x[0] - origin[0]) * n[0] + (x[1] - origin[1]) * n[1]));
+  }
+  PetscCheck(dev <= 1e-8 * (smax - smin), prob->comm, PETSC_ERR_USER_INPUT, "boundary \"inlet\" must be a straight segment for the parabolic profile (it deviates by %g m)", (double)dev);
+  prob->inlet.origin[0]    = origin[0];
+  prob->inlet.origin[1]    = origin[1];
+  prob->inlet.tangent[0]   = t[0];
+  prob->inlet.tangent[1]   = t[1];
+  prob->inlet.length       = smax - smin;
+  prob->inlet.direction[0] = -n[0];
+  prob->inlet.direction[1] = -n[1];
+  PetscFunctionReturn(0);
+}
+
+PetscReal FsiInletWaveform(const FsiInlet *inlet, PetscReal t)
+{
+  switch (inlet->waveform) {
+  case FSI_WAVEFORM_CONSTANT:
+    return inlet->peak;
+  case FSI_WAVEFORM_RAMP:
+    return t < inlet->ramp_time ? inlet->peak * 0.5 * (1 - PetscCosReal(PETSC_PI * t / inlet->ramp_time)) : inlet->peak;
+  default: {
+    const PetscReal phase = t / inlet->period - PetscFloorReal(t / inlet->period);
+    const PetscReal s     = PetscSinReal(2 * PETSC_PI * t / inlet->period);
+    return phase < 0.5 ? inlet->peak * s * s : 0.0;
+  }
+  }
+}
+
+PetscErrorCode FsiInletVelocity(const FsiInlet *inlet, const PetscReal X[2], PetscReal t, PetscReal v[2])
+{
+  PetscFunctionBeginUser;
+  const PetscReal s    = ((X[0] - inlet->origin[0]) * inlet->tangent[0] + (X[1] - inlet->origin[1]) * inlet->tangent[1]) / inlet->length;
+  const PetscReal prof = PetscMax(0.0, 4 * s * (1 - s));
+  const PetscReal U    = FsiInletWaveform(inlet, t);
+  v[0]                 = U * prof * inlet->direction[0];
+  v[1]                 = U * prof * inlet->direction[1];
+  PetscFunctionReturn(0);
+}
+
+/* Typical magnitude of each field (SI), used for finite-difference steps and Newton
+ * scaling: velocity from the inflow, pressure from inertia and viscosity, displacement
+ * from the size of the domain, wall pressure from the wall's stiffness. */
+static void DefaultScales(FsiProblem prob)
+{
+  const FsiMesh mesh = prob->mesh;
+  PetscReal     lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {-PETSC_MAX_REAL, -PETSC_MAX_REAL};
+  for (PetscInt n = 0; n < mesh->nnodes; n++)
+    for (int i = 0; i < 2; i++) {
+      lo[i] = PetscMin(lo[i], mesh->x[2 * n + i]);
+      hi[i] = PetscMax(hi[i], mesh->x[2 * n + i]);
+    }
+  const PetscReal diam = PetscSqrtReal((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]));
+  const PetscReal U    = prob->inlet.peak > 0 ? prob->inlet.peak : 1.0;
+  const PetscReal ell  = prob->inlet.present ? prob->inlet.length : diam;
+  const PetscReal mu   = prob->visc.kind == FSI_VISCOSITY_NEWTONIAN ? prob->visc.mu : prob->visc.mu0;
+  PetscReal       G    = 0;
+  for (PetscInt r = 0; r < mesh->nregions; r++) {
+    const FsiSolidParams *s = &prob->solid[r];
+    if (mesh->regions[r].kind != FSI_REGION_SOLID) continue;
+    G = PetscMax(G, s->law == FSI_SOLID_PAPER ? 2 * s->C1 : (s->law == FSI_SOLID_NEOHOOKEAN ? s->mu : s->E / (2 * (1 + s->nu))));
+  }
+  prob->scale[FSI_FIELD_V]   = U;
+  prob->scale[FSI_FIELD_P]   = PetscMax(prob->fluid.rho * U * U, mu * U / ell);
+  prob->scale[FSI_FIELD_XI]  = 1e-6 * diam;
+  prob->scale[FSI_FIELD_PHS] = G > 0 ? G : 1.0;
+}
+
+PetscErrorCode FsiProblemSetUp(FsiProblem prob)
+{
+  const FsiMesh mesh = prob->mesh;
+
+  PetscFunctionBeginUser;
+  for (PetscInt r = 0; r < mesh->nregions; r++) prob->region_incompressible[r] = (PetscBool)(mesh->regions[r].kind == FSI_REGION_SOLID && FsiSolidIncompressible(&prob->solid[r]));
+  prob->layout_options.region_incompressible = prob->region_incompressible;
+  PetscCall(FsiMeshPartitionCreate(prob->comm, mesh, &prob->part));
+  PetscCall(FsiLayoutCreate(prob->comm, mesh, &prob->part, &prob->layout_options, &prob->layout));
+  PetscCall(FsiTabulationCreate(prob->quadrature_degree, &prob->tab));
+  PetscCall(FsiQuadratureLineGauss(3, &prob->qline));
+  PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &prob->U_old));
+  PetscCall(FsiLayoutCreateLocalVector(prob->layout, &prob->U_old_loc));
+  PetscCall(FsiLayoutCreateLocalVector(prob->layout, &prob->U_loc));
+  PetscCall(PetscCalloc1(mesh->ncells * prob->tab.q.n, &prob->mu_point));
+  PetscCall(PetscMalloc1(mesh->ncells, &prob->ale_cell_factor));
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    PetscReal h = 0;
+    for (PetscInt a = 0; a < 3; a++) {
+      const PetscReal *x = &mesh->x[2 * mesh->cells[6 * c + a]], *y = &mesh->x[2 * mesh->cells[6 * c + (a + 1) % 3]];
+      h                  = PetscMax(h, PetscSqrtReal((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1])));
+    }
+    prob->ale_cell_factor[c] = FsiAleCellFactor(&prob->ale, h, mesh->hmax);
+  }
+  PetscCall(SetUpInlet(prob));
+  prob->velocity_bc[0]  = InletVelocityBC;
+  prob->velocity_ctx[0] = &prob->inlet;
+  for (PetscInt k = 0; k < prob->layout_options.ndirichlet; k++) PetscCheck(prob->velocity_bc[k + 1], prob->comm, PETSC_ERR_ARG_WRONGSTATE, "no velocity function for boundary %s", prob->layout_options.dirichlet[k]);
+  for (PetscInt k = 0; k < prob->layout_options.ntraction; k++) PetscCheck(prob->traction[k], prob->comm, PETSC_ERR_ARG_WRONGSTATE, "no traction function for boundary %s", prob->layout_options.traction[k]);
+  DefaultScales(prob);
+  prob->setup = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemDestroy(FsiProblem *prob)
+{
+  PetscFunctionBeginUser;
+  if (!*prob) PetscFunctionReturn(0);
+  FsiProblem p = *prob;
+  PetscCall(FsiLayoutDestroy(&p->layout));
+  PetscCall(FsiMeshPartitionDestroy(&p->part));
+  PetscCall(VecDestroy(&p->U_old));
+  PetscCall(VecDestroy(&p->U_old_loc));
+  PetscCall(VecDestroy(&p->U_loc));
+  PetscCall(VecDestroy(&p->geometry_loc));
+  PetscCall(VecDestroy(&p->mesh_velocity_loc));
+  PetscCall(VecDestroy(&p->convection_loc));
+  PetscCall(PetscFree(p->mu_point));
+  PetscCall(PetscFree(p->ale_cell_factor));
+  PetscCall(PetscFree(p->solid));
+  PetscCall(PetscFree(p->region_incompressible));
+  PetscCall(FsiMeshDestroy(&p->mesh));
+  PetscCall(PetscFree(*prob));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemInitialState(FsiProblem prob, Vec U)
+{
+  const FsiLayout L = prob->layout;
+  const FsiMesh   mesh = prob->mesh;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(U));
+  if (!L->active[FSI_FIELD_PHS]) PetscFunctionReturn(0);
+  /* the rest (stress-free) hydrostatic pressure of each incompressible region */
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    PetscInt r = mesh->cell_region[c];
+    if (!prob->region_incompressible[r]) continue;
+    for (PetscInt a = 0; a < 3; a++) {
+      PetscInt d = L->dof[FSI_FIELD_PHS][mesh->cells[6 * c + a]];
+      if (d >= L->rstart && d < L->rend) PetscCall(VecSetValue(U, d, FsiSolidRestPressure(&prob->solid[r]), INSERT_VALUES));
+    }
+  }
+  PetscCall(VecAssemblyBegin(U));
+  PetscCall(VecAssemblyEnd(U));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemSetStep(FsiProblem prob, Vec U_old, PetscReal t_new, PetscReal dt)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(U_old, prob->U_old));
+  PetscCall(FsiLayoutGlobalToLocal(prob->layout, prob->U_old, prob->U_old_loc));
+  prob->t        = t_new;
+  prob->dt       = dt;
+  prob->fluid.dt = dt;
+  prob->fluid.steady = prob->steady;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,256 @@
+/* The only file that calls gmsh.  It turns gmsh's ierr out-arguments into PETSc errors.
+ *
+ * A .geo file is meshed in memory (second order, Mesh.MeshSizeFactor applied, .geo
+ * parameters passed as "-setnumber NAME VALUE" on gmsh's own command line); a .msh file
+ * (format 4) is read as it is.  Regions are the physical surfaces, boundaries the physical
+ * curves, both selected by name. */
+#include <stenofsi/mesh.h>
+
+#include <gmshc.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Map a gmsh failure to a PETSc error carrying gmsh's last message. */
+static PetscErrorCode GmshCheck(int ierr, const char *what, const char *file)
+{
+  PetscFunctionBeginUser;
+  if (ierr) {
+    char *msg = NULL;
+    int   ierr2;
+    gmshLoggerGetLastError(&msg, &ierr2);
+    char text[512];
+    PetscCall(PetscSNPrintf(text, sizeof text, "%s", (!ierr2 && msg) ? msg : "(no message)"));
+    if (msg) gmshFree(msg);
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "gmsh failed in %s for %s: %s", what, file, text);
+  }
+  PetscFunctionReturn(0);
+}
+#define GmshCall(call, what) \
+  do { \
+    int gmsh_ierr_ = 0; \
+    call; \
+    PetscCall(GmshCheck(gmsh_ierr_, what, file)); \
+  } while (0)
+
+static PetscBool HasSuffix(const char *s, const char *suffix)
+{
+  size_t ls = strlen(s), lx = strlen(suffix);
+  return (PetscBool)(ls >= lx && strcmp(s + ls - lx, suffix) == 0);
+}
+
+typedef struct {
+  PetscInt  n, cap;
+  PetscInt *a;
+} IntArray;
+
+static PetscErrorCode IntArrayPush(IntArray *arr, PetscInt v)
+{
+  PetscFunctionBeginUser;
+  if (arr->n == arr->cap) {
+    PetscInt  cap = arr->cap ? 2 * arr->cap : 1024;
+    PetscInt *a;
+    PetscCall(PetscMalloc1(cap, &a));
+    if (arr->n) PetscCall(PetscArraycpy(a, arr->a, arr->n));
+    PetscCall(PetscFree(arr->a));
+    arr->a   = a;
+    arr->cap = cap;
+  }
+  arr->a[arr->n++] = v;
+  PetscFunctionReturn(0);
+}
+
+/* Collect the elements of one gmsh type in all entities of a physical group, as node tags. */
+static PetscErrorCode CollectGroupElements(const char *file, int dim, int group, int type, int nper, IntArray *conn, PetscInt *nwrong)
+{
+  int   *ents = NULL;
+  size_t nents;
+
+  PetscFunctionBeginUser;
+  GmshCall(gmshModelGetEntitiesForPhysicalGroup(dim, group, &ents, &nents, &gmsh_ierr_), "getEntitiesForPhysicalGroup");
+  for (size_t e = 0; e < nents; e++) {
+    int   *types = NULL;
+    size_t ntypes;
+    GmshCall(gmshModelMeshGetElementTypes(&types, &ntypes, dim, ents[e], &gmsh_ierr_), "getElementTypes");
+    for (size_t t = 0; t < ntypes; t++) {
+      size_t *etags = NULL, *ntags = NULL, ne, nn;
+      GmshCall(gmshModelMeshGetElementsByType(types[t], &etags, &ne, &ntags, &nn, ents[e], 0, 1, &gmsh_ierr_), "getElementsByType");
+      if (types[t] == type) {
+        for (size_t i = 0; i < nn; i++) PetscCall(IntArrayPush(conn, (PetscInt)ntags[i]));
+        PetscCheck(nn == ne * (size_t)nper, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected node count from gmsh");
+      } else *nwrong += (PetscInt)ne;
+      gmshFree(etags);
+      gmshFree(ntags);
+    }
+    gmshFree(types);
+  }
+  gmshFree(ents);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ExtractModel(const char *file, FsiMesh *mesh)
+{
+  int       *groups = NULL;
+  size_t     ngroups;
+  int        tri6, line3;
+  IntArray   cell_conn = {0}, cell_reg = {0};
+  FsiRegion  regions[64];
+  PetscInt   nregions = 0, nboundaries = 0;
+  FsiBoundary *boundaries = NULL;
+
+  PetscFunctionBeginUser;
+  GmshCall(tri6 = gmshModelMeshGetElementType("Triangle", 2, 0, &gmsh_ierr_), "getElementType");
+  GmshCall(line3 = gmshModelMeshGetElementType("Line", 2, 0, &gmsh_ierr_), "getElementType");
+
+  /* Surfaces: regions. */
+  GmshCall(gmshModelGetPhysicalGroups(&groups, &ngroups, 2, &gmsh_ierr_), "getPhysicalGroups");
+  PetscCheck(ngroups > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s has no physical surface (expected at least one of \"fluid\" or a solid region such as \"solid\")", file);
+  PetscCheck(ngroups / 2 <= 64, PETSC_COMM_SELF, PETSC_ERR_SUP, "mesh %s: more than 64 physical surfaces", file);
+  for (size_t g = 0; g < ngroups; g += 2) {
+    char    *name = NULL;
+    PetscInt nwrong = 0, before = cell_conn.n;
+    GmshCall(gmshModelGetPhysicalName(2, groups[g + 1], &name, &gmsh_ierr_), "getPhysicalName");
+    PetscBool named = (PetscBool)(name && name[0]);
+    if (named) PetscCall(PetscStrncpy(regions[nregions].name, name, FSI_NAME_LEN));
+    gmshFree(name);
+    PetscCheck(named, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: physical surface %d has no name (stenofsi selects regions by physical name)", file, groups[g + 1]);
+    PetscCall(CollectGroupElements(file, 2, groups[g + 1], tri6, 6, &cell_conn, &nwrong));
+    PetscCheck(nwrong == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: region \"%s\" has %" PetscInt_FMT " elements that are not 6-node triangles (stenofsi needs second-order triangles: mesh with -order 2)", file,
+               regions[nregions].name, nwrong);
+    for (PetscInt i = before; i < cell_conn.n; i += 6) PetscCall(IntArrayPush(&cell_reg, nregions));
+    regions[nregions].ncells = (cell_conn.n - before) / 6;
+    nregions++;
+  }
+  gmshFree(groups);
+
+  /* Curves: boundaries. */
+  GmshCall(gmshModelGetPhysicalGroups(&groups, &ngroups, 1, &gmsh_ierr_), "getPhysicalGroups");
+  PetscCall(PetscCalloc1(ngroups / 2 + 1, &boundaries));
+  IntArray *bconn;
+  PetscCall(PetscCalloc1(ngroups / 2 + 1, &bconn));
+  for (size_t g = 0; g < ngroups; g += 2) {
+    char    *name = NULL;
+    PetscInt nwrong = 0;
+    GmshCall(gmshModelGetPhysicalName(1, groups[g + 1], &name, &gmsh_ierr_), "getPhysicalName");
+    PetscBool named = (PetscBool)(name && name[0]);
+    if (named) PetscCall(PetscStrncpy(boundaries[nboundaries].name, name, FSI_NAME_LEN));
+    gmshFree(name);
+    if (!named) continue; /* an unnamed curve group cannot be referred to */
+    PetscCall(CollectGroupElements(file, 1, groups[g + 1], line3, 3, &bconn[nboundaries], &nwrong));
+    PetscCheck(nwrong == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: boundary \"%s\" has %" PetscInt_FMT " elements that are not 3-node lines (second order needed)", file, boundaries[nboundaries].name, nwrong);
+    boundaries[nboundaries].nfacets = bconn[nboundaries].n / 3;
+    nboundaries++;
+  }
+  gmshFree(groups);
+
+  /* Nodes: keep those that cells use, numbered in gmsh tag order. */
+  size_t *tags = NULL, ntags, ncoord, npc;
+  double *coord = NULL, *pc = NULL;
+  GmshCall(gmshModelMeshGetNodes(&tags, &ntags, &coord, &ncoord, &pc, &npc, -1, -1, 0, 0, &gmsh_ierr_), "getNodes");
+  size_t maxtag = 0;
+  for (size_t i = 0; i < ntags; i++) maxtag = tags[i] > maxtag ? tags[i] : maxtag;
+  PetscInt *tag2index, *tag2coord;
+  PetscCall(PetscMalloc1(maxtag + 1, &tag2index));
+  PetscCall(PetscMalloc1(maxtag + 1, &tag2coord));
+  for (size_t i = 0; i <= maxtag; i++) tag2index[i] = tag2coord[i] = -1;
+  for (size_t i = 0; i < ntags; i++) tag2coord[tags[i]] = (PetscInt)i;
+  PetscCheck(cell_conn.n > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: its physical surfaces contain no triangles", file);
+  for (PetscInt i = 0; i < cell_conn.n; i++) {
+    size_t t = (size_t)cell_conn.a[i];
+    PetscCheck(t <= maxtag && tag2coord[t] >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: element refers to missing node %zu", file, t);
+    tag2index[t] = 0;
+  }
+  PetscInt nnodes = 0;
+  for (size_t t = 0; t <= maxtag; t++)
+    if (tag2index[t] == 0) tag2index[t] = nnodes++;
+    else tag2index[t] = -1;
+  PetscReal *x;
+  PetscCall(PetscMalloc1(2 * nnodes, &x));
+  for (size_t t = 0; t <= maxtag; t++)
+    if (tag2index[t] >= 0) {
+      x[2 * tag2index[t] + 0] = coord[3 * tag2coord[t] + 0];
+      x[2 * tag2index[t] + 1] = coord[3 * tag2coord[t] + 1];
+    }
+  gmshFree(tags);
+  gmshFree(coord);
+  gmshFree(pc);
+  for (PetscInt i = 0; i < cell_conn.n; i++) cell_conn.a[i] = tag2index[cell_conn.a[i]];
+  for (PetscInt b = 0; b < nboundaries; b++) {
+    PetscCall(PetscMalloc1(bconn[b].n, &boundaries[b].facets));
+    for (PetscInt i = 0; i < bconn[b].n; i++) {
+      size_t   t   = (size_t)bconn[b].a[i];
+      PetscInt idx = t <= maxtag ? tag2index[t] : -1;
+      PetscCheck(idx >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: boundary \"%s\" has a node (tag %zu) that no region triangle uses", file, boundaries[b].name, t);
+      boundaries[b].facets[i] = idx;
+    }
+    PetscCall(PetscFree(bconn[b].a));
+  }
+  PetscCall(PetscFree(bconn));
+  PetscCall(PetscFree(tag2index));
+  PetscCall(PetscFree(tag2coord));
+
+  PetscCall(FsiMeshCreateFromArrays(file, nnodes, x, cell_conn.n / 6, cell_conn.a, cell_reg.a, nregions, regions, nboundaries, boundaries, mesh));
+  for (PetscInt b = 0; b < nboundaries; b++) PetscCall(PetscFree(boundaries[b].facets));
+  PetscCall(PetscFree(boundaries));
+  PetscCall(PetscFree(x));
+  PetscCall(PetscFree(cell_conn.a));
+  PetscCall(PetscFree(cell_reg.a));
+  PetscFunctionReturn(0);
+}
+
+/* Open (and for a .geo, mesh) the file in an initialized gmsh, then extract the model. */
+static PetscErrorCode OpenAndExtract(const char *file, PetscBool is_geo, PetscReal size_factor, FsiMesh *mesh)
+{
+  PetscFunctionBeginUser;
+  GmshCall(gmshOptionSetNumber("General.Terminal", 1, &gmsh_ierr_), "option");
+  GmshCall(gmshOptionSetNumber("General.Verbosity", 1, &gmsh_ierr_), "option");
+  GmshCall(gmshOpen(file, &gmsh_ierr_), "open");
+  {
+    int   *ents = NULL;
+    size_t nents;
+    GmshCall(gmshModelGetEntities(&ents, &nents, -1, &gmsh_ierr_), "getEntities");
+    gmshFree(ents);
+    PetscCheck(nents > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "mesh file %s holds no geometry or mesh that gmsh can read", file);
+  }
+  if (is_geo) {
+    GmshCall(gmshOptionSetNumber("Mesh.ElementOrder", 2, &gmsh_ierr_), "option");
+    GmshCall(gmshOptionSetNumber("Mesh.MeshSizeFactor", size_factor, &gmsh_ierr_), "option");
+    GmshCall(gmshModelMeshGenerate(2, &gmsh_ierr_), "mesh generation");
+  }
+  PetscCall(ExtractModel(file, mesh));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiGmshLoad(const char *file, PetscReal size_factor, const FsiGeoParams *geo, FsiMesh *mesh)
+{
+  PetscBool is_geo = HasSuffix(file, ".geo"), is_msh = HasSuffix(file, ".msh");
+  char    **argv;
+  char      values[FSI_MAX_GEO_PARAMS][32];
+  int       argc = 0;
+
+  PetscFunctionBeginUser;
+  PetscCheck(is_geo || is_msh, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: unknown kind (expected a .geo or a .msh file)", file);
+  /* gmshOpen on a missing file returns no error and an empty model: check first. */
+  PetscCheck(access(file, R_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "mesh file %s does not exist or cannot be read", file);
+  PetscCheck(size_factor > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "-mesh_size_factor must be positive (got %g)", (double)size_factor);
+
+  /* gmsh parses its own command line: never hand it PETSc's argv. */
+  PetscCall(PetscMalloc1(3 + 3 * (geo ? geo->n : 0), &argv));
+  argv[argc++] = (char *)"stenofsi";
+  if (geo) {
+    PetscCheck(geo->n == 0 || is_geo, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "-mesh_set applies to .geo files only (mesh %s)", file);
+    for (PetscInt i = 0; i < geo->n; i++) {
+      PetscCall(PetscSNPrintf(values[i], sizeof values[i], "%.17g", (double)geo->value[i]));
+      argv[argc++] = (char *)"-setnumber";
+      argv[argc++] = (char *)geo->name[i];
+      argv[argc++] = values[i];
+    }
+  }
+  argv[argc] = NULL;
+  GmshCall(gmshInitialize(argc, argv, 0, &gmsh_ierr_), "initialize");
+  PetscCall(PetscFree(argv));
+  PetscErrorCode perr = OpenAndExtract(file, is_geo, size_factor, mesh);
+  int            ierr;
+  gmshFinalize(&ierr); /* always, so that a later load starts from a clean gmsh */
+  PetscCall(perr);
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,60 @@
+/* ALE mesh extension kernel.  See ale.h.
+ * Jacobian stiffening: alpha = alpha_cell J^(-k), d alpha = -k alpha dJ / J, dJ = cof F : dH. */
+#include <stenofsi/ale.h>
+#include <stenofsi/tensor2.h>
+
+const char *const FsiAleStiffenings[] = {"uniform", "size", "jacobian", "FsiAleStiffening", "FSI_ALE_", NULL};
+
+static PetscReal JacobianOf(const PetscReal H[2][2])
+{
+  return 1 + T2DetIPlusMinusOne(H);
+}
+
+PetscBool FsiAleResidual(const FsiAleParams *par, PetscReal alpha_cell, const PetscReal grad_xi[2][2], PetscReal f1[2][2])
+{
+  PetscReal alpha = alpha_cell;
+  if (par->stiffening == FSI_ALE_JACOBIAN) {
+    const PetscReal J = JacobianOf(grad_xi);
+    if (!(J > 0)) return PETSC_FALSE;
+    alpha *= PetscPowReal(J, -par->exponent);
+  }
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) f1[i][j] = alpha * grad_xi[i][j];
+  return PETSC_TRUE;
+}
+
+void FsiAleLinearized(const FsiAleParams *par, PetscReal alpha_cell, const PetscReal grad_xi[2][2], const PetscReal dgrad_xi[2][2], PetscReal df1[2][2])
+{
+  PetscReal alpha = alpha_cell, dalpha = 0;
+  if (par->stiffening == FSI_ALE_JACOBIAN) {
+    PetscReal       F[2][2], cofF[2][2];
+    const PetscReal J = JacobianOf(grad_xi);
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) F[i][j] = (i == j ? 1.0 : 0.0) + grad_xi[i][j];
+    T2Cof(F, cofF);
+    alpha *= PetscPowReal(J, -par->exponent);
+    dalpha = -par->exponent * alpha * T2Ddot(cofF, dgrad_xi) / J;
+  }
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) df1[i][j] = alpha * dgrad_xi[i][j] + dalpha * grad_xi[i][j];
+}
+
+PetscReal FsiAleCellFactor(const FsiAleParams *par, PetscReal h_cell, PetscReal h_max)
+{
+  if (par->stiffening != FSI_ALE_SIZE) return 1.0;
+  return PetscPowReal(h_cell / h_max, -par->exponent);
+}
+
+PetscErrorCode FsiAleSetFromOptions(FsiAleParams *par)
+{
+  PetscInt kind = (PetscInt)par->stiffening;
+
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ALE mesh extension", NULL);
+  PetscCall(PetscOptionsEList("-ale_stiffening", "stiffening of the harmonic mesh extension: uniform, size ((h/h_max)^-k) or jacobian (J^-k)", NULL, FsiAleStiffenings, 3, FsiAleStiffenings[kind], &kind, NULL));
+  par->stiffening = (FsiAleStiffening)kind;
+  PetscCall(PetscOptionsReal("-ale_stiffening_exponent", "exponent k of the stiffening [-]", NULL, par->exponent, &par->exponent, NULL));
+  PetscOptionsEnd();
+  PetscCheck(par->exponent >= 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-ale_stiffening_exponent must be non-negative (got %g)", (double)par->exponent);
+  PetscFunctionReturn(0);
+}

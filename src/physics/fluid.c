@@ -1,0 +1,107 @@
+/* ALE Navier-Stokes kernel on the reference mesh.  The weak form is in fluid.h.
+ *
+ * Linearisation in a direction (dv, nabla dv, dp, dxi, nabla dxi), with dH = nabla dxi:
+ *   dJ      = J tr(F^{-1} dH)
+ *   dF^{-1} = -F^{-1} dH F^{-1}
+ *   dG      = nabla dv F^{-1} + nabla v dF^{-1}
+ *   dgamma2 = 4 D : dD,  dmu = mu'(gamma2) dgamma2
+ *   dsigma  = -dp I + 2 dmu D + 2 mu dD
+ *   dw      = dxi/dt (implicit mesh velocity), dc = dv - dw (implicit convection)
+ *   df0 = rho (dJ a + J da) - dJ f,   a = (v - v^n)/dt + G c,   da = dv/dt + dG c + G dc
+ *   df1 = dJ sigma F^{-T} + J dsigma F^{-T} + J sigma dF^{-T}
+ *   dfq = -(dJ tr G + J tr dG) - eps (dJ p + J dp) */
+#include <stenofsi/fluid.h>
+#include <stenofsi/tensor2.h>
+
+PetscBool FsiFluidSetup(const FsiFluidParams *par, const FsiFluidPoint *pt, FsiFluidState *st)
+{
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) st->F[i][j] = (i == j ? 1.0 : 0.0) + pt->grad_xi[i][j];
+  st->J = 1 + T2DetIPlusMinusOne(pt->grad_xi);
+  if (!(st->J > 0)) return PETSC_FALSE;
+  T2Inv(st->F, st->J, st->Finv);
+  T2Mul(pt->grad_v, st->Finv, st->G);
+  T2Sym(st->G, st->D);
+  st->gamma2 = 2 * T2Ddot(st->D, st->D);
+  if (par->viscosity_lagged) {
+    st->mu  = pt->mu_given;
+    st->dmu = 0;
+  } else FsiViscosityEval(par->visc, st->gamma2, &st->mu, &st->dmu);
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) st->sigma[i][j] = 2 * st->mu * st->D[i][j] - (i == j ? pt->p : 0.0);
+  for (int i = 0; i < 2; i++) {
+    if (par->steady) st->w[i] = 0;
+    else if (par->mesh_velocity_given) st->w[i] = pt->w_given[i];
+    else st->w[i] = (pt->xi[i] - pt->xi_old[i]) / par->dt;
+    st->c[i] = (par->convection_lagged ? pt->v_conv[i] : pt->v[i]) - st->w[i];
+  }
+  T2MatVec(st->G, st->c, st->accel);
+  if (!par->steady)
+    for (int i = 0; i < 2; i++) st->accel[i] += (pt->v[i] - pt->v_old[i]) / par->dt;
+  return PETSC_TRUE;
+}
+
+void FsiFluidResidual(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, PetscReal f0[2], PetscReal f1[2][2], PetscReal *fq)
+{
+  for (int i = 0; i < 2; i++) f0[i] = st->J * (par->rho * st->accel[i] - pt->body_force[i]);
+  /* J sigma F^{-T} */
+  T2MulT(st->sigma, st->Finv, f1);
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) f1[i][j] *= st->J;
+  *fq = -st->J * (T2Trace(st->G) + par->pressure_penalty * pt->p);
+}
+
+void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[2], PetscReal df1[2][2], PetscReal *dfq)
+{
+  PetscReal A[2][2], dFinv[2][2], dG[2][2], dD[2][2], dsigma[2][2], dw[2], dc[2], da[2];
+  PetscReal dJ;
+
+  /* geometry */
+  T2Mul(st->Finv, d->grad_xi, A); /* F^{-1} dH */
+  dJ = st->J * T2Trace(A);
+  {
+    PetscReal B[2][2];
+    T2Mul(A, st->Finv, B); /* F^{-1} dH F^{-1} */
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) dFinv[i][j] = -B[i][j];
+  }
+  /* kinematics */
+  {
+    PetscReal B[2][2], C[2][2];
+    T2Mul(d->grad_v, st->Finv, B);
+    T2Mul(pt->grad_v, dFinv, C);
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) dG[i][j] = B[i][j] + C[i][j];
+  }
+  T2Sym(dG, dD);
+  const PetscReal dgamma2 = 4 * T2Ddot(st->D, dD);
+  const PetscReal dmu     = st->dmu * dgamma2;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) dsigma[i][j] = 2 * dmu * st->D[i][j] + 2 * st->mu * dD[i][j] - (i == j ? d->p : 0.0);
+  /* mesh and convecting velocities */
+  for (int i = 0; i < 2; i++) {
+    dw[i] = (par->steady || par->mesh_velocity_given) ? 0.0 : d->xi[i] / par->dt;
+    dc[i] = (par->convection_lagged ? 0.0 : d->v[i]) - dw[i];
+  }
+  {
+    PetscReal a1[2], a2[2];
+    T2MatVec(dG, st->c, a1);
+    T2MatVec(st->G, dc, a2);
+    for (int i = 0; i < 2; i++) da[i] = a1[i] + a2[i] + (par->steady ? 0.0 : d->v[i] / par->dt);
+  }
+  for (int i = 0; i < 2; i++) df0[i] = dJ * (par->rho * st->accel[i] - pt->body_force[i]) + st->J * par->rho * da[i];
+  {
+    PetscReal S1[2][2], S2[2][2], S3[2][2];
+    T2MulT(st->sigma, st->Finv, S1); /* sigma F^{-T} */
+    T2MulT(dsigma, st->Finv, S2);
+    T2MulT(st->sigma, dFinv, S3);
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) df1[i][j] = dJ * S1[i][j] + st->J * (S2[i][j] + S3[i][j]);
+  }
+  *dfq = -(dJ * T2Trace(st->G) + st->J * T2Trace(dG)) - par->pressure_penalty * (dJ * pt->p + st->J * d->p);
+}
+
+PetscReal FsiFluidMaxShear(const FsiFluidState *st)
+{
+  return T2MaxShear(st->sigma);
+}

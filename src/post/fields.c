@@ -1,0 +1,184 @@
+/* Derived fields and probes.  See fields.h. */
+#include <stenofsi/fields.h>
+
+PetscErrorCode FsiGatherCreate(Vec global, FsiGather *g)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecScatterCreateToZero(global, &g->scatter, &g->full));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiGatherDo(FsiGather *g, Vec global, const PetscScalar **full)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecScatterBegin(g->scatter, global, g->full, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(g->scatter, global, g->full, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecGetArrayRead(g->full, full));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiGatherRestore(FsiGather *g, const PetscScalar **full)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecRestoreArrayRead(g->full, full));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiGatherDestroy(FsiGather *g)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecScatterDestroy(&g->scatter));
+  PetscCall(VecDestroy(&g->full));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProbesLocate(FsiMesh mesh, PetscInt n, const FsiProbeSpec *spec, FsiProbe *probes)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt k = 0; k < n; k++) {
+    FsiProbe *pr = &probes[k];
+    PetscCall(PetscStrncpy(pr->name, spec[k].name, FSI_NAME_LEN));
+    pr->X[0] = spec[k].x[0];
+    pr->X[1] = spec[k].x[1];
+    pr->cell = -1;
+    /* prefer a fluid cell: on the interface, fluid values are defined there */
+    for (PetscInt pass = 0; pass < 2 && pr->cell < 0; pass++)
+      for (PetscInt c = 0; c < mesh->ncells; c++) {
+        FsiRegionKind kind = mesh->regions[mesh->cell_region[c]].kind;
+        if ((pass == 0) != (kind == FSI_REGION_FLUID)) continue;
+        PetscReal xe[6][2], lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {-PETSC_MAX_REAL, -PETSC_MAX_REAL}, xi[2];
+        for (PetscInt a = 0; a < 6; a++)
+          for (int i = 0; i < 2; i++) {
+            xe[a][i] = mesh->x[2 * mesh->cells[6 * c + a] + i];
+            lo[i]    = PetscMin(lo[i], xe[a][i]);
+            hi[i]    = PetscMax(hi[i], xe[a][i]);
+          }
+        const PetscReal pad = 1e-9 * (hi[0] - lo[0] + hi[1] - lo[1]);
+        if (pr->X[0] < lo[0] - pad || pr->X[0] > hi[0] + pad || pr->X[1] < lo[1] - pad || pr->X[1] > hi[1] + pad) continue;
+        if (FsiElementLocate((const PetscReal(*)[2])xe, pr->X, 1e-10, xi)) {
+          pr->cell  = c;
+          pr->xi[0] = xi[0];
+          pr->xi[1] = xi[1];
+          break;
+        }
+      }
+    PetscCheck(pr->cell >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "probe %s at (%g, %g) m lies outside the mesh %s", pr->name, (double)pr->X[0], (double)pr->X[1], mesh->source);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiEvaluatePoint(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, PetscInt cell, const PetscReal xi[2], FsiPointValues *val)
+{
+  const FsiMesh mesh = prob->mesh;
+  PetscReal     grad[2][2];
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(val, sizeof *val));
+  PetscCall(FsiProblemDisplacementAt(prob, u, cell, xi, val->xi, grad, &val->p_hs));
+  val->fluid = (PetscBool)(mesh->regions[mesh->cell_region[cell]].kind == FSI_REGION_FLUID);
+  if (!val->fluid) PetscFunctionReturn(0);
+  FsiFluidPoint pt;
+  FsiFluidState st;
+  PetscBool     ok;
+  PetscCall(FsiProblemFluidPointAt(prob, u, u_old, cell, xi, &pt, &st, &ok));
+  PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted cell %" PetscInt_FMT " in post-processing", cell);
+  val->v[0]      = pt.v[0];
+  val->v[1]      = pt.v[1];
+  val->speed     = PetscSqrtReal(pt.v[0] * pt.v[0] + pt.v[1] * pt.v[1]);
+  val->p         = pt.p;
+  val->mu        = st.mu;
+  val->gamma     = PetscSqrtReal(st.gamma2);
+  val->max_shear = FsiFluidMaxShear(&st);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNodalFieldsCreate(FsiMesh mesh, FsiNodalFields *f)
+{
+  PetscInt n = mesh->nnodes;
+
+  PetscFunctionBeginUser;
+  f->nnodes = n;
+  PetscCall(PetscCalloc1(2 * n, &f->v));
+  PetscCall(PetscCalloc1(n, &f->speed));
+  PetscCall(PetscCalloc1(n, &f->p));
+  PetscCall(PetscCalloc1(n, &f->mu));
+  PetscCall(PetscCalloc1(n, &f->gamma));
+  PetscCall(PetscCalloc1(n, &f->max_shear));
+  PetscCall(PetscCalloc1(2 * n, &f->xi));
+  PetscCall(PetscCalloc1(n, &f->p_hs));
+  PetscFunctionReturn(0);
+}
+
+/* Each node takes the average over its cells of the values evaluated at the node inside
+ * each cell: gradients (shear rate, stress) are discontinuous between P2 cells.  Fluid
+ * values average over fluid cells, p_hs over solid cells. */
+PetscErrorCode FsiNodalFieldsCompute(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, FsiNodalFields *f)
+{
+  const FsiMesh mesh = prob->mesh;
+  PetscInt     *nf, *ns;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc1(mesh->nnodes, &nf));
+  PetscCall(PetscCalloc1(mesh->nnodes, &ns));
+  PetscCall(PetscArrayzero(f->v, 2 * f->nnodes));
+  PetscCall(PetscArrayzero(f->speed, f->nnodes));
+  PetscCall(PetscArrayzero(f->p, f->nnodes));
+  PetscCall(PetscArrayzero(f->mu, f->nnodes));
+  PetscCall(PetscArrayzero(f->gamma, f->nnodes));
+  PetscCall(PetscArrayzero(f->max_shear, f->nnodes));
+  PetscCall(PetscArrayzero(f->xi, 2 * f->nnodes));
+  PetscCall(PetscArrayzero(f->p_hs, f->nnodes));
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    PetscBool fluid = (PetscBool)(mesh->regions[mesh->cell_region[c]].kind == FSI_REGION_FLUID);
+    for (PetscInt a = 0; a < 6; a++) {
+      PetscInt       n = mesh->cells[6 * c + a];
+      PetscReal      xi[2];
+      FsiPointValues val;
+      FsiP2NodeCoordinates(a, xi);
+      PetscCall(FsiEvaluatePoint(prob, u, u_old, c, xi, &val));
+      f->xi[2 * n]     = val.xi[0]; /* continuous: any cell gives the nodal value */
+      f->xi[2 * n + 1] = val.xi[1];
+      if (fluid) {
+        f->v[2 * n] += val.v[0];
+        f->v[2 * n + 1] += val.v[1];
+        f->p[n] += val.p;
+        f->mu[n] += val.mu;
+        f->gamma[n] += val.gamma;
+        f->max_shear[n] += val.max_shear;
+        nf[n]++;
+      } else {
+        f->p_hs[n] += val.p_hs;
+        ns[n]++;
+      }
+    }
+  }
+  for (PetscInt n = 0; n < mesh->nnodes; n++) {
+    if (nf[n]) {
+      f->v[2 * n] /= nf[n];
+      f->v[2 * n + 1] /= nf[n];
+      f->p[n] /= nf[n];
+      f->mu[n] /= nf[n];
+      f->gamma[n] /= nf[n];
+      f->max_shear[n] /= nf[n];
+      f->speed[n] = PetscSqrtReal(f->v[2 * n] * f->v[2 * n] + f->v[2 * n + 1] * f->v[2 * n + 1]);
+    }
+    if (ns[n]) f->p_hs[n] /= ns[n];
+  }
+  PetscCall(PetscFree(nf));
+  PetscCall(PetscFree(ns));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNodalFieldsDestroy(FsiNodalFields *f)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree(f->v));
+  PetscCall(PetscFree(f->speed));
+  PetscCall(PetscFree(f->p));
+  PetscCall(PetscFree(f->mu));
+  PetscCall(PetscFree(f->gamma));
+  PetscCall(PetscFree(f->max_shear));
+  PetscCall(PetscFree(f->xi));
+  PetscCall(PetscFree(f->p_hs));
+  PetscFunctionReturn(0);
+}

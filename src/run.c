@@ -1,0 +1,380 @@
+/* The time loop and the run's outputs.  See run.h.
+ *
+ * Per step: set the step -> the scheme's solve -> accept -> probes, forces, displacement ->
+ * series.csv row -> VTU snapshot when due -> progress line on stderr. */
+#include <stenofsi/run.h>
+
+#include <string.h>
+
+struct _n_FsiRun {
+  MPI_Comm       comm;
+  PetscMPIInt    rank;
+  FsiCase        c;
+  FsiProblem     prob;
+  FsiScheme      scheme;
+  char           scheme_name[64];
+  Vec            U, U_old;
+  FsiGather      gather, gather_old;
+  FsiProbe       probes[FSI_MAX_PROBES];
+  PetscInt       force_bd[FSI_MAX_FORCES];
+  FsiNodalFields nodal;
+  FsiVtuSeries   vtu;
+  FILE          *series;
+  /* statistics */
+  PetscInt       steps, newton_total, newton_max, factorizations, snapshots;
+  PetscLogDouble t_start;
+  PetscReal      t;
+  FsiPointValues probe_last[FSI_MAX_PROBES];
+  PetscReal      probe_peak_speed[FSI_MAX_PROBES], probe_peak_time[FSI_MAX_PROBES];
+  PetscReal      force_last[FSI_MAX_FORCES][2];
+  PetscReal      max_disp, max_disp_time, last_disp;
+  PetscBool      failed;
+  char           reason[512];
+};
+
+static PetscErrorCode LocateForceBoundaries(FsiRun run)
+{
+  FsiCase *c = &run->c;
+
+  PetscFunctionBeginUser;
+  if (c->nforces == 0) { /* default: the force of the blood on the interface, or on rigid walls */
+    PetscInt b;
+    PetscCall(FsiMeshFindBoundary(run->prob->mesh, "interface", &b));
+    if (b >= 0 && run->prob->layout->active[FSI_FIELD_V]) PetscCall(PetscStrncpy(c->forces[c->nforces++], "interface", FSI_NAME_LEN));
+    PetscCall(FsiMeshFindBoundary(run->prob->mesh, "wall", &b));
+    if (b >= 0 && run->prob->layout->active[FSI_FIELD_V]) PetscCall(PetscStrncpy(c->forces[c->nforces++], "wall", FSI_NAME_LEN));
+  }
+  for (PetscInt k = 0; k < c->nforces; k++) {
+    PetscCall(FsiMeshFindBoundary(run->prob->mesh, c->forces[k], &run->force_bd[k]));
+    PetscCheck(run->force_bd[k] >= 0, run->comm, PETSC_ERR_USER_INPUT, "-force_boundaries: the mesh has no boundary named \"%s\"", c->forces[k]);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_out)
+{
+  FsiRun  run;
+  FsiMesh mesh;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&run));
+  run->comm = comm;
+  PetscCallMPI(MPI_Comm_rank(comm, &run->rank));
+  PetscCall(FsiCaseSetFromOptions(comm, case_file, &run->c));
+  PetscCall(PetscStrncpy(run->scheme_name, "monolithic", sizeof run->scheme_name));
+  PetscOptionsBegin(comm, NULL, "Scheme", NULL);
+  PetscCall(PetscOptionsString("-scheme", "time-step scheme: monolithic (one Newton solve of the whole residual per step)", NULL, run->scheme_name, run->scheme_name, sizeof run->scheme_name, NULL));
+  PetscOptionsEnd();
+
+  PetscCall(FsiCaseLoadMesh(comm, &run->c, &mesh));
+  PetscCall(FsiProblemCreate(comm, mesh, &run->prob));
+  PetscCall(FsiProblemSetFromOptions(run->prob));
+  run->prob->steady = run->c.steady;
+  PetscCall(FsiProblemSetUp(run->prob));
+  PetscCall(FsiSchemeCreate(run->prob, run->scheme_name, &run->scheme));
+  PetscCall(FsiProbesLocate(run->prob->mesh, run->c.nprobes, run->c.probes, run->probes));
+  PetscCall(LocateForceBoundaries(run));
+  PetscCall(FsiCaseCheckUnusedOptions(comm));
+
+  PetscCall(FsiLayoutCreateGlobalVector(run->prob->layout, &run->U));
+  PetscCall(FsiLayoutCreateGlobalVector(run->prob->layout, &run->U_old));
+  PetscCall(FsiGatherCreate(run->U, &run->gather));
+  PetscCall(FsiGatherCreate(run->U_old, &run->gather_old));
+  if (run->rank == 0) PetscCall(FsiNodalFieldsCreate(run->prob->mesh, &run->nodal));
+  *run_out = run;
+  PetscFunctionReturn(0);
+}
+
+/* ---------- outputs ---------- */
+static PetscErrorCode OpenOutputs(FsiRun run)
+{
+  char path[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBeginUser;
+  if (run->rank) PetscFunctionReturn(0);
+  PetscCall(FsiMakeDirectory(run->c.output_dir));
+  PetscCall(FsiVtuSeriesCreate(run->c.output_dir, "fields", &run->vtu));
+  PetscCall(PetscSNPrintf(path, sizeof path, "%s/series.csv", run->c.output_dir));
+  run->series = fopen(path, "w");
+  PetscCheck(run->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+  fprintf(run->series, "step,t,dt,inlet_U,newton_iterations,residual,factorizations");
+  for (PetscInt k = 0; k < run->c.nprobes; k++) {
+    const char *n = run->probes[k].name;
+    fprintf(run->series, ",%s_speed,%s_pressure,%s_viscosity,%s_max_shear_stress", n, n, n, n);
+    if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",%s_ux,%s_uy", n, n);
+  }
+  for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(run->series, ",%s_fx,%s_fy", run->c.forces[k], run->c.forces[k]);
+  if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",max_displacement");
+  fprintf(run->series, ",step_time_s\n");
+  fflush(run->series);
+  PetscFunctionReturn(0);
+}
+
+/* Probes, forces and the largest displacement of the accepted state. */
+static PetscErrorCode Measure(FsiRun run)
+{
+  const PetscScalar *u, *uo;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiProblemBoundaryForces(run->prob, run->U, run->c.nforces, run->force_bd, run->force_last));
+  PetscCall(FsiGatherDo(&run->gather, run->U, &u));
+  PetscCall(FsiGatherDo(&run->gather_old, run->prob->U_old, &uo));
+  if (run->rank == 0) {
+    for (PetscInt k = 0; k < run->c.nprobes; k++) {
+      PetscCall(FsiEvaluatePoint(run->prob, u, run->prob->steady ? NULL : uo, run->probes[k].cell, run->probes[k].xi, &run->probe_last[k]));
+      if (run->probe_last[k].speed > run->probe_peak_speed[k]) {
+        run->probe_peak_speed[k] = run->probe_last[k].speed;
+        run->probe_peak_time[k]  = run->t;
+      }
+    }
+    run->last_disp = 0;
+    const FsiLayout L = run->prob->layout;
+    if (L->active[FSI_FIELD_XI])
+      for (PetscInt n = 0; n < run->prob->mesh->nnodes; n++) {
+        PetscInt  d = L->dof[FSI_FIELD_XI][n];
+        PetscReal a = PetscRealPart(u[d]), b = PetscRealPart(u[d + 1]);
+        run->last_disp = PetscMax(run->last_disp, PetscSqrtReal(a * a + b * b));
+      }
+    if (run->last_disp > run->max_disp) {
+      run->max_disp      = run->last_disp;
+      run->max_disp_time = run->t;
+    }
+  }
+  PetscCall(FsiGatherRestore(&run->gather, &u));
+  PetscCall(FsiGatherRestore(&run->gather_old, &uo));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, const FsiStepStats *st, PetscReal step_time)
+{
+  FILE *f = run->series;
+
+  PetscFunctionBeginUser;
+  if (run->rank) PetscFunctionReturn(0);
+  fprintf(f, "%d,%.10g,%.6g,%.8g,%d,%.4e,%d", (int)step, (double)run->t, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, run->t) : 0), (int)st->newton_iterations, (double)st->residual, (int)st->factorizations);
+  for (PetscInt k = 0; k < run->c.nprobes; k++) {
+    const FsiPointValues *v = &run->probe_last[k];
+    if (v->fluid) fprintf(f, ",%.8e,%.8e,%.8e,%.8e", (double)v->speed, (double)v->p, (double)v->mu, (double)v->max_shear);
+    else fprintf(f, ",,,,");
+    if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e,%.8e", (double)v->xi[0], (double)v->xi[1]);
+  }
+  for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(f, ",%.8e,%.8e", (double)run->force_last[k][0], (double)run->force_last[k][1]);
+  if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e", (double)run->last_disp);
+  fprintf(f, ",%.4f\n", (double)step_time);
+  fflush(f);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteSnapshot(FsiRun run)
+{
+  const PetscScalar *u, *uo;
+  PetscLogDouble     t0, t1;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  PetscCall(FsiGatherDo(&run->gather, run->U, &u));
+  PetscCall(FsiGatherDo(&run->gather_old, run->prob->U_old, &uo));
+  if (run->rank == 0) {
+    FsiNodalFields *nf = &run->nodal;
+    FsiVtuField     fields[10];
+    PetscInt        n = 0;
+    PetscCall(FsiNodalFieldsCompute(run->prob, u, run->prob->steady ? NULL : uo, nf));
+    if (run->prob->layout->active[FSI_FIELD_V]) {
+      fields[n++] = (FsiVtuField){"velocity", 2, nf->v};
+      fields[n++] = (FsiVtuField){"pressure", 1, nf->p};
+      fields[n++] = (FsiVtuField){"speed", 1, nf->speed};
+      fields[n++] = (FsiVtuField){"viscosity", 1, nf->mu};
+      fields[n++] = (FsiVtuField){"shear_rate", 1, nf->gamma};
+      fields[n++] = (FsiVtuField){"max_shear_stress", 1, nf->max_shear};
+    }
+    if (run->prob->layout->active[FSI_FIELD_XI]) fields[n++] = (FsiVtuField){"displacement", 2, nf->xi};
+    if (run->prob->layout->active[FSI_FIELD_PHS]) fields[n++] = (FsiVtuField){"p_hs", 1, nf->p_hs};
+    PetscCall(FsiVtuSeriesWrite(&run->vtu, run->prob->mesh, run->t, n, fields));
+  }
+  PetscCall(FsiGatherRestore(&run->gather, &u));
+  PetscCall(FsiGatherRestore(&run->gather_old, &uo));
+  run->snapshots++;
+  PetscCall(PetscTime(&t1));
+  run->prob->timers.output += t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteSummary(FsiRun run)
+{
+  FsiJson        j;
+  char           path[PETSC_MAX_PATH_LEN];
+  PetscLogDouble now;
+  FsiTimers     *tm = &run->prob->timers;
+
+  PetscFunctionBeginUser;
+  if (run->rank) PetscFunctionReturn(0);
+  PetscCall(PetscTime(&now));
+  const PetscReal total = now - run->t_start;
+  PetscCall(PetscSNPrintf(path, sizeof path, "%s/summary.json", run->c.output_dir));
+  PetscCall(FsiJsonOpen(path, &j));
+  PetscCall(FsiJsonBeginObject(&j, NULL));
+  PetscCall(FsiJsonString(&j, "case", run->c.case_name));
+  PetscCall(FsiJsonString(&j, "status", run->failed ? "failed" : "ok"));
+  if (run->failed) PetscCall(FsiJsonString(&j, "reason", run->reason));
+  PetscCall(FsiJsonString(&j, "scheme", run->scheme_name));
+  PetscCall(FsiJsonString(&j, "mesh", run->prob->mesh->source));
+  PetscCall(FsiJsonInt(&j, "cells", run->prob->mesh->ncells));
+  PetscCall(FsiJsonInt(&j, "dofs", run->prob->layout->N));
+  PetscCall(FsiJsonBeginObject(&j, "dofs_per_field"));
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++)
+    if (run->prob->layout->active[f]) PetscCall(FsiJsonInt(&j, FsiFieldNames[f], run->prob->layout->ncount[f]));
+  PetscCall(FsiJsonEndObject(&j));
+  PetscCall(FsiJsonBool(&j, "steady", run->prob->steady));
+  PetscCall(FsiJsonInt(&j, "steps", run->steps));
+  PetscCall(FsiJsonReal(&j, "t_final", run->t));
+  PetscCall(FsiJsonReal(&j, "dt", run->c.dt));
+  PetscCall(FsiJsonBeginObject(&j, "newton"));
+  PetscCall(FsiJsonInt(&j, "total", run->newton_total));
+  PetscCall(FsiJsonReal(&j, "mean", run->steps ? (PetscReal)run->newton_total / run->steps : 0));
+  PetscCall(FsiJsonInt(&j, "max", run->newton_max));
+  PetscCall(FsiJsonEndObject(&j));
+  PetscCall(FsiJsonInt(&j, "factorizations", run->factorizations));
+  PetscCall(FsiJsonBeginObject(&j, "wall_time_s"));
+  PetscCall(FsiJsonReal(&j, "total", total));
+  PetscCall(FsiJsonReal(&j, "per_step", run->steps ? total / run->steps : 0));
+  PetscCall(FsiJsonReal(&j, "assembly", tm->assembly));
+  PetscCall(FsiJsonReal(&j, "factorization", tm->factorization));
+  PetscCall(FsiJsonReal(&j, "solve", tm->solve));
+  PetscCall(FsiJsonReal(&j, "output", tm->output));
+  PetscCall(FsiJsonReal(&j, "other", total - tm->assembly - tm->factorization - tm->solve - tm->output));
+  PetscCall(FsiJsonEndObject(&j));
+  PetscCall(FsiJsonBeginObject(&j, "probes"));
+  for (PetscInt k = 0; k < run->c.nprobes; k++) {
+    const FsiPointValues *v = &run->probe_last[k];
+    PetscCall(FsiJsonBeginObject(&j, run->probes[k].name));
+    PetscCall(FsiJsonReal(&j, "x", run->probes[k].X[0]));
+    PetscCall(FsiJsonReal(&j, "y", run->probes[k].X[1]));
+    if (v->fluid) {
+      PetscCall(FsiJsonReal(&j, "speed", v->speed));
+      PetscCall(FsiJsonReal(&j, "pressure", v->p));
+      PetscCall(FsiJsonReal(&j, "viscosity", v->mu));
+      PetscCall(FsiJsonReal(&j, "max_shear_stress", v->max_shear));
+      PetscCall(FsiJsonReal(&j, "peak_speed", run->probe_peak_speed[k]));
+      PetscCall(FsiJsonReal(&j, "peak_speed_time", run->probe_peak_time[k]));
+    }
+    if (run->prob->layout->active[FSI_FIELD_XI]) {
+      PetscCall(FsiJsonReal(&j, "ux", v->xi[0]));
+      PetscCall(FsiJsonReal(&j, "uy", v->xi[1]));
+    }
+    PetscCall(FsiJsonEndObject(&j));
+  }
+  PetscCall(FsiJsonEndObject(&j));
+  PetscCall(FsiJsonBeginObject(&j, "forces"));
+  for (PetscInt k = 0; k < run->c.nforces; k++) {
+    PetscCall(FsiJsonBeginObject(&j, run->c.forces[k]));
+    PetscCall(FsiJsonReal(&j, "fx", run->force_last[k][0]));
+    PetscCall(FsiJsonReal(&j, "fy", run->force_last[k][1]));
+    PetscCall(FsiJsonEndObject(&j));
+  }
+  PetscCall(FsiJsonEndObject(&j));
+  if (run->prob->layout->active[FSI_FIELD_XI]) {
+    PetscCall(FsiJsonBeginObject(&j, "displacement"));
+    PetscCall(FsiJsonReal(&j, "max", run->max_disp));
+    PetscCall(FsiJsonReal(&j, "max_time", run->max_disp_time));
+    PetscCall(FsiJsonReal(&j, "final_max", run->last_disp));
+    PetscCall(FsiJsonEndObject(&j));
+  }
+  PetscCall(FsiJsonEndObject(&j));
+  PetscCall(FsiJsonClose(&j));
+  PetscFunctionReturn(0);
+}
+
+static void FormatDuration(double s, char *buf, size_t len)
+{
+  if (s < 60) snprintf(buf, len, "%.0fs", s);
+  else if (s < 3600) snprintf(buf, len, "%dm%02ds", (int)(s / 60), (int)s % 60);
+  else snprintf(buf, len, "%dh%02dm", (int)(s / 3600), ((int)s % 3600) / 60);
+}
+
+static PetscBool SnapshotDue(const FsiCase *c, PetscInt step, PetscInt nsteps, PetscReal t, PetscReal dt)
+{
+  if (step == nsteps) return PETSC_TRUE;
+  if (c->output_every > 0 && step % c->output_every == 0) return PETSC_TRUE;
+  for (PetscInt k = 0; k < c->noutput_times; k++)
+    if (PetscAbsReal(t - c->output_times[k]) < 0.5 * dt) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
+{
+  FsiCase     *c    = &run->c;
+  FsiProblem   prob = run->prob;
+  PetscInt     nsteps;
+  FsiStepStats st;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&run->t_start));
+  PetscCall(FsiLayoutView(prob->layout));
+  PetscCall(OpenOutputs(run));
+  PetscCall(FsiProblemInitialState(prob, run->U));
+  PetscCall(VecCopy(run->U, run->U_old));
+  nsteps = c->steady ? 1 : (PetscInt)PetscCeilReal(c->t_final / c->dt - 1e-9);
+  run->t = 0;
+  PetscCall(PetscMemzero(&st, sizeof st));
+  if (!c->steady) {
+    PetscCall(FsiProblemSetStep(prob, run->U_old, 0, c->dt));
+    PetscCall(Measure(run));
+    PetscCall(WriteSeriesRow(run, 0, 0, &st, 0));
+    PetscCall(WriteSnapshot(run));
+  }
+  for (PetscInt step = 1; step <= nsteps; step++) {
+    PetscLogDouble t0, t1;
+    PetscReal      t_new = c->steady ? c->t_final : PetscMin(step * c->dt, c->t_final);
+    PetscReal      dt    = c->steady ? c->dt : t_new - run->t;
+    PetscCall(PetscTime(&t0));
+    PetscCall(FsiSchemeStep(run->scheme, run->U_old, run->U, t_new, dt, &st));
+    if (!st.converged) {
+      run->failed = PETSC_TRUE;
+      PetscCall(PetscSNPrintf(run->reason, sizeof run->reason, "step %d at t = %.6g s did not converge: %s", (int)step, (double)t_new, st.reason));
+      PetscCall(PetscPrintf(run->comm, "stenofsi: %s\n", run->reason));
+      break;
+    }
+    run->t = t_new;
+    run->steps++;
+    run->newton_total += st.newton_iterations;
+    run->newton_max = PetscMax(run->newton_max, st.newton_iterations);
+    run->factorizations += st.factorizations;
+    PetscCall(Measure(run));
+    PetscCall(PetscTime(&t1));
+    PetscCall(WriteSeriesRow(run, step, dt, &st, t1 - t0));
+    if (c->steady || SnapshotDue(c, step, nsteps, t_new, dt)) PetscCall(WriteSnapshot(run));
+    PetscCall(VecCopy(run->U, run->U_old));
+    if (!c->quiet && run->rank == 0) {
+      char            eta[32], el[32];
+      PetscLogDouble  now;
+      PetscCall(PetscTime(&now));
+      const double per = (now - run->t_start) / step;
+      FormatDuration(per * (nsteps - step), eta, sizeof eta);
+      FormatDuration(now - run->t_start, el, sizeof el);
+      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "step %4d/%d  t = %8.4f s  newton %2d  |F| %.2e  %6.3f s/step  elapsed %s  ETA %s\n", (int)step, (int)nsteps, (double)t_new, (int)st.newton_iterations, (double)st.residual, (double)(t1 - t0), el, eta));
+    }
+  }
+  if (run->series) fclose(run->series);
+  run->series = NULL;
+  PetscCall(WriteSummary(run));
+  *status = run->failed ? 1 : 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiRunDestroy(FsiRun *run)
+{
+  PetscFunctionBeginUser;
+  if (!*run) PetscFunctionReturn(0);
+  FsiRun r = *run;
+  if (r->series) fclose(r->series);
+  PetscCall(FsiSchemeDestroy(&r->scheme));
+  PetscCall(FsiGatherDestroy(&r->gather));
+  PetscCall(FsiGatherDestroy(&r->gather_old));
+  PetscCall(VecDestroy(&r->U));
+  PetscCall(VecDestroy(&r->U_old));
+  if (r->rank == 0 && r->nodal.nnodes) PetscCall(FsiNodalFieldsDestroy(&r->nodal));
+  PetscCall(FsiVtuSeriesDestroy(&r->vtu));
+  PetscCall(FsiProblemDestroy(&r->prob));
+  PetscCall(PetscFree(*run));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,94 @@
+/* Scheme selection and what the schemes share: Newton callbacks and scaling. */
+#include <stenofsi/scheme.h>
+
+static const FsiSchemeOps *const schemes[] = {&FsiSchemeMonolithic, NULL};
+
+PetscErrorCode FsiSchemeCreate(FsiProblem prob, const char *name, FsiScheme *scheme)
+{
+  FsiScheme s;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&s));
+  s->prob = prob;
+  for (PetscInt i = 0; schemes[i]; i++) {
+    PetscBool eq;
+    PetscCall(PetscStrcmp(schemes[i]->name, name, &eq));
+    if (eq) s->ops = schemes[i];
+  }
+  if (!s->ops) {
+    PetscCall(PetscFree(s));
+    SETERRQ(prob->comm, PETSC_ERR_USER_INPUT, "unknown -scheme %s (available: monolithic)", name);
+  }
+  PetscCall(s->ops->setup(s));
+  *scheme = s;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiSchemeStep(FsiScheme scheme, Vec U_old, Vec U, PetscReal t_new, PetscReal dt, FsiStepStats *stats)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(stats, sizeof *stats));
+  PetscCall(scheme->ops->step(scheme, U_old, U, t_new, dt, stats));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiSchemeDestroy(FsiScheme *scheme)
+{
+  PetscFunctionBeginUser;
+  if (!*scheme) PetscFunctionReturn(0);
+  PetscCall((*scheme)->ops->destroy(*scheme));
+  PetscCall(PetscFree(*scheme));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemResidualCallback(void *ctx, Vec U, Vec F, PetscBool *admissible)
+{
+  PetscFunctionBeginUser;
+  PetscCall(FsiProblemResidual((FsiProblem)ctx, U, F, admissible));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemJacobianCallback(void *ctx, Vec U, Mat J)
+{
+  PetscFunctionBeginUser;
+  PetscCall(FsiProblemJacobian((FsiProblem)ctx, U, J));
+  PetscFunctionReturn(0);
+}
+
+static FsiField NaturalField(PetscInt f)
+{
+  return (f == FSI_FIELD_V || f == FSI_FIELD_P) ? FSI_FIELD_V : FSI_FIELD_XI;
+}
+
+PetscErrorCode FsiProblemNewtonScaling(FsiProblem prob, Mat J, Vec uscale, Vec fscale)
+{
+  const FsiLayout L = prob->layout;
+  PetscInt       *field_of;
+  PetscScalar    *us, *fs;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(L->N, &field_of));
+  for (PetscInt n = 0; n < prob->mesh->nnodes; n++)
+    for (PetscInt f = 0; f < FSI_NFIELDS; f++)
+      if (L->dof[f][n] >= 0)
+        for (PetscInt c = 0; c < L->ncomp[f]; c++) field_of[L->dof[f][n] + c] = f;
+  PetscCall(VecGetArray(uscale, &us));
+  PetscCall(VecGetArray(fscale, &fs));
+  for (PetscInt i = L->rstart; i < L->rend; i++) {
+    PetscInt           ncols, f = field_of[i];
+    FsiField           nat = NaturalField(f);
+    const PetscInt    *cols;
+    const PetscScalar *vals;
+    PetscReal          rmax = 0;
+    us[i - L->rstart]       = 1.0 / prob->scale[f];
+    PetscCall(MatGetRow(J, i, &ncols, &cols, &vals));
+    for (PetscInt k = 0; k < ncols; k++)
+      if (field_of[cols[k]] == (PetscInt)nat) rmax = PetscMax(rmax, PetscAbsScalar(vals[k]));
+    PetscCall(MatRestoreRow(J, i, &ncols, &cols, &vals));
+    fs[i - L->rstart] = rmax > 0 ? 1.0 / (rmax * prob->scale[nat]) : 1.0;
+  }
+  PetscCall(VecRestoreArray(uscale, &us));
+  PetscCall(VecRestoreArray(fscale, &fs));
+  PetscCall(PetscFree(field_of));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,386 @@
+/* The only file that includes KINSOL: a SUNMatrix around a PETSc Mat, a DIRECT
+ * SUNLinearSolver around a KSP (preonly + LU + MUMPS), the residual and Jacobian callbacks,
+ * and the translation of KINSOL's flags into results and PETSc errors.
+ *
+ * KINSOL facts relied on (SUNDIALS 6.4.1): with a DIRECT linear solver KINSOL zeroes the
+ * matrix (ops->zero) before every Jacobian call; KINSetMaxSetupCalls(1) makes it an exact
+ * Newton method (the default, 10, is a modified Newton); a positive return from the residual
+ * marks an inadmissible trial point and halves the line-search step; any PETSc error inside
+ * a callback is returned as -1 (fatal), never as a positive code. */
+#include <stenofsi/newton.h>
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_petsc.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+struct _n_FsiNewton {
+  MPI_Comm        comm;
+  SUNContext      sunctx;
+  void           *kmem;
+  SUNMatrix       A;
+  SUNLinearSolver LS;
+  KSP             ksp;
+  Mat             J;
+  Vec             u_work, F_work;
+  N_Vector        nu, nuscale, nfscale;
+  Vec             uscale, fscale;
+  FsiResidualFn   residual;
+  FsiJacobianFn   jacobian;
+  void           *ctx;
+  FsiTimers      *timers;
+  PetscReal       rtol, atol, scsteptol;
+  PetscInt        max_it, max_setup_calls;
+  PetscBool       monitor, reuse_factorization;
+  PetscInt        factorizations;
+  PetscErrorCode  callback_error;
+  char            last_message[256];
+};
+
+/* ---------- SUNMatrix around a Mat (not owned) ---------- */
+static SUNMatrix_ID MatGetID_Petsc(SUNMatrix A)
+{
+  (void)A;
+  return SUNMATRIX_CUSTOM;
+}
+static int MatZero_Petsc(SUNMatrix A)
+{
+  return MatZeroEntries((Mat)A->content) ? -1 : 0;
+}
+static void MatDestroy_Petsc(SUNMatrix A)
+{
+  A->content = NULL;
+  SUNMatFreeEmpty(A);
+}
+
+/* ---------- DIRECT SUNLinearSolver around a KSP ---------- */
+static SUNLinearSolver_Type LSGetType_Ksp(SUNLinearSolver S)
+{
+  (void)S;
+  return SUNLINEARSOLVER_DIRECT;
+}
+static SUNLinearSolver_ID LSGetID_Ksp(SUNLinearSolver S)
+{
+  (void)S;
+  return SUNLINEARSOLVER_CUSTOM;
+}
+static int LSInitialize_Ksp(SUNLinearSolver S)
+{
+  (void)S;
+  return 0;
+}
+
+static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
+{
+  PC             pc;
+  PCFailedReason reason;
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  /* KSPSetUp alone would not refactor once set up: set the operators again first. */
+  PetscCall(KSPSetOperators(nt->ksp, M, M));
+  PetscCall(KSPSetUp(nt->ksp));
+  PetscCall(KSPGetPC(nt->ksp, &pc));
+  PetscCall(PCGetFailedReasonRank(pc, &reason));
+  PetscInt failed = reason != PC_NOERROR;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPIU_INT, MPI_MAX, nt->comm));
+  PetscCall(PetscTime(&t1));
+  if (nt->timers) nt->timers->factorization += t1 - t0;
+  nt->factorizations++;
+  PetscCheck(!failed, nt->comm, PETSC_ERR_CONV_FAILED, "LU factorization of the Jacobian failed (PC failed reason %d)", (int)reason);
+  PetscFunctionReturn(0);
+}
+
+static int LSSetup_Ksp(SUNLinearSolver S, SUNMatrix A)
+{
+  FsiNewton nt = (FsiNewton)S->content;
+  /* a failed factorization is a numerical failure of the step, not a crash: no traceback */
+  if (PetscPushErrorHandler(PetscReturnErrorHandler, NULL)) return -1;
+  PetscErrorCode ierr = FactorPetsc(nt, (Mat)A->content);
+  if (PetscPopErrorHandler()) return -1;
+  if (ierr) {
+    PetscSNPrintf(nt->last_message, sizeof nt->last_message, "LU factorization of the Jacobian failed");
+    return 1; /* KINSOL then fails the solve with KIN_LSETUP_FAIL */
+  }
+  return 0;
+}
+
+static PetscErrorCode SolvePetsc(FsiNewton nt, Vec x, Vec b)
+{
+  KSPConvergedReason reason;
+  PetscLogDouble     t0, t1;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  PetscCall(KSPSolve(nt->ksp, b, x));
+  PetscCall(KSPGetConvergedReason(nt->ksp, &reason));
+  PetscCall(PetscTime(&t1));
+  if (nt->timers) nt->timers->solve += t1 - t0;
+  PetscCheck(reason >= 0, nt->comm, PETSC_ERR_CONV_FAILED, "linear solve failed (KSP reason %s)", KSPConvergedReasons[reason]);
+  PetscFunctionReturn(0);
+}
+
+static int LSSolve_Ksp(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
+{
+  FsiNewton nt = (FsiNewton)S->content;
+  (void)A;
+  (void)tol;
+  if (PetscPushErrorHandler(PetscReturnErrorHandler, NULL)) return -1;
+  PetscErrorCode ierr = SolvePetsc(nt, N_VGetVector_Petsc(x), N_VGetVector_Petsc(b));
+  if (PetscPopErrorHandler()) return -1;
+  return ierr ? -1 : 0;
+}
+
+static sunindextype LSLastFlag_Ksp(SUNLinearSolver S)
+{
+  (void)S;
+  return 0;
+}
+
+static int LSFree_Ksp(SUNLinearSolver S)
+{
+  S->content = NULL;
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+/* ---------- callbacks ---------- */
+static int ResidualCallback(N_Vector u, N_Vector f, void *user)
+{
+  FsiNewton nt = (FsiNewton)user;
+  PetscBool admissible;
+  Vec       F  = N_VGetVector_Petsc(f);
+
+  PetscErrorCode ierr = nt->residual(nt->ctx, N_VGetVector_Petsc(u), F, &admissible);
+  if (ierr) {
+    nt->callback_error = ierr;
+    return -1;
+  }
+  /* KINSOL keeps F for its norms: never hand it NaN */
+  if (!admissible) {
+    if (VecSet(F, 1e300)) return -1;
+    return 1;
+  }
+  return 0;
+}
+
+static int JacobianCallback(N_Vector u, N_Vector fu, SUNMatrix J, void *user, N_Vector t1, N_Vector t2)
+{
+  FsiNewton nt = (FsiNewton)user;
+  (void)fu;
+  (void)t1;
+  (void)t2;
+  PetscErrorCode ierr = nt->jacobian(nt->ctx, N_VGetVector_Petsc(u), (Mat)J->content);
+  if (ierr) {
+    nt->callback_error = ierr;
+    return -1;
+  }
+  return 0;
+}
+
+static void ErrorHandler(int error_code, const char *module, const char *function, char *msg, void *user)
+{
+  FsiNewton nt = (FsiNewton)user;
+  (void)module;
+  (void)error_code;
+  PetscSNPrintf(nt->last_message, sizeof nt->last_message, "%s: %s", function, msg);
+}
+
+static void InfoHandler(const char *module, const char *function, char *msg, void *user)
+{
+  FsiNewton nt = (FsiNewton)user;
+  (void)module;
+  (void)function;
+  if (nt->monitor) PetscPrintf(nt->comm, "    kinsol: %s\n", msg);
+}
+
+#define KinCall(call) \
+  do { \
+    int flag_ = (call); \
+    PetscCheck(flag_ >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "KINSOL call %s failed with flag %d (%s)", #call, flag_, KINGetReturnFlagName(flag_)); \
+  } while (0)
+
+PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, void *ctx, FsiTimers *timers, FsiNewton *newton)
+{
+  FsiNewton nt;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&nt));
+  nt->comm            = comm;
+  nt->J               = J;
+  nt->residual        = residual;
+  nt->jacobian        = jacobian;
+  nt->ctx             = ctx;
+  nt->timers          = timers;
+  nt->rtol            = 1e-8;
+  nt->atol            = 1e-12;
+  nt->scsteptol       = 1e-14;
+  nt->max_it          = 20;
+  nt->max_setup_calls = 1;
+  PetscCheck(SUNContext_Create((void *)&nt->comm, &nt->sunctx) == 0, comm, PETSC_ERR_LIB, "SUNContext_Create failed");
+  PetscCall(VecDuplicate(u_template, &nt->u_work));
+  PetscCall(VecDuplicate(u_template, &nt->F_work));
+  PetscCall(VecDuplicate(u_template, &nt->uscale));
+  PetscCall(VecDuplicate(u_template, &nt->fscale));
+  PetscCall(VecSet(nt->uscale, 1.0));
+  PetscCall(VecSet(nt->fscale, 1.0));
+  nt->nu      = N_VMake_Petsc(nt->u_work, nt->sunctx);
+  nt->nuscale = N_VMake_Petsc(nt->uscale, nt->sunctx);
+  nt->nfscale = N_VMake_Petsc(nt->fscale, nt->sunctx);
+  PetscCheck(nt->nu && nt->nuscale && nt->nfscale, comm, PETSC_ERR_LIB, "N_VMake_Petsc failed");
+
+  nt->A = SUNMatNewEmpty(nt->sunctx);
+  PetscCheck(nt->A, comm, PETSC_ERR_LIB, "SUNMatNewEmpty failed");
+  nt->A->content      = (void *)J;
+  nt->A->ops->getid   = MatGetID_Petsc;
+  nt->A->ops->zero    = MatZero_Petsc;
+  nt->A->ops->destroy = MatDestroy_Petsc;
+
+  PetscCall(KSPCreate(comm, &nt->ksp));
+  PetscCall(KSPSetType(nt->ksp, KSPPREONLY));
+  {
+    PC pc;
+    PetscCall(KSPGetPC(nt->ksp, &pc));
+    PetscCall(PCSetType(pc, PCLU));
+    PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  }
+  nt->LS = SUNLinSolNewEmpty(nt->sunctx);
+  PetscCheck(nt->LS, comm, PETSC_ERR_LIB, "SUNLinSolNewEmpty failed");
+  nt->LS->content          = (void *)nt;
+  nt->LS->ops->gettype     = LSGetType_Ksp;
+  nt->LS->ops->getid       = LSGetID_Ksp;
+  nt->LS->ops->initialize  = LSInitialize_Ksp;
+  nt->LS->ops->setup       = LSSetup_Ksp;
+  nt->LS->ops->solve       = LSSolve_Ksp;
+  nt->LS->ops->lastflag    = LSLastFlag_Ksp;
+  nt->LS->ops->free        = LSFree_Ksp;
+
+  nt->kmem = KINCreate(nt->sunctx);
+  PetscCheck(nt->kmem, comm, PETSC_ERR_LIB, "KINCreate failed");
+  KinCall(KINInit(nt->kmem, ResidualCallback, nt->nu));
+  KinCall(KINSetUserData(nt->kmem, nt));
+  KinCall(KINSetLinearSolver(nt->kmem, nt->LS, nt->A));
+  KinCall(KINSetJacFn(nt->kmem, JacobianCallback));
+  KinCall(KINSetErrHandlerFn(nt->kmem, ErrorHandler, nt));
+  KinCall(KINSetInfoHandlerFn(nt->kmem, InfoHandler, nt));
+  KinCall(KINSetMaxNewtonStep(nt->kmem, 1e30)); /* the default caps a step from rest at length 1 */
+  *newton = nt;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
+{
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(nt->comm, prefix, "Newton solver (KINSOL + MUMPS)", NULL);
+  PetscCall(PetscOptionsReal("-rtol", "relative tolerance on the scaled max-norm of the residual [-]", NULL, nt->rtol, &nt->rtol, NULL));
+  PetscCall(PetscOptionsReal("-atol", "absolute tolerance on the scaled max-norm of the residual [-]", NULL, nt->atol, &nt->atol, NULL));
+  PetscCall(PetscOptionsReal("-stol", "smallest scaled Newton step before KINSOL stops [-]", NULL, nt->scsteptol, &nt->scsteptol, NULL));
+  PetscCall(PetscOptionsInt("-max_it", "maximum Newton iterations per solve [-]", NULL, nt->max_it, &nt->max_it, NULL));
+  PetscCall(PetscOptionsInt("-max_setup_calls", "Newton iterations between Jacobian rebuilds (1 = exact Newton) [-]", NULL, nt->max_setup_calls, &nt->max_setup_calls, NULL));
+  PetscCall(PetscOptionsBool("-reuse_factorization", "start each solve with the previous solve's factored Jacobian [-]", NULL, nt->reuse_factorization, &nt->reuse_factorization, NULL));
+  PetscCall(PetscOptionsBool("-monitor", "print KINSOL's iteration history [-]", NULL, nt->monitor, &nt->monitor, NULL));
+  PetscOptionsEnd();
+  PetscCheck(nt->rtol > 0 && nt->rtol < 1 && nt->atol >= 0, nt->comm, PETSC_ERR_USER_INPUT, "Newton tolerances must satisfy 0 < rtol < 1, atol >= 0");
+  PetscCheck(nt->max_it >= 1 && nt->max_setup_calls >= 1, nt->comm, PETSC_ERR_USER_INPUT, "Newton iteration limits must be positive");
+  PetscCall(KSPSetOptionsPrefix(nt->ksp, prefix));
+  PetscCall(KSPSetFromOptions(nt->ksp));
+  KinCall(KINSetNumMaxIters(nt->kmem, nt->max_it));
+  KinCall(KINSetMaxSetupCalls(nt->kmem, nt->max_setup_calls));
+  KinCall(KINSetScaledStepTol(nt->kmem, nt->scsteptol));
+  KinCall(KINSetPrintLevel(nt->kmem, nt->monitor ? 1 : 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSetScaling(FsiNewton nt, Vec uscale, Vec fscale)
+{
+  PetscFunctionBeginUser;
+  if (uscale) PetscCall(VecCopy(uscale, nt->uscale));
+  if (fscale) PetscCall(VecCopy(fscale, nt->fscale));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonGetKSP(FsiNewton nt, KSP *ksp)
+{
+  PetscFunctionBeginUser;
+  *ksp = nt->ksp;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ScaledNorm(FsiNewton nt, Vec F, PetscReal *nrm)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecPointwiseMult(nt->F_work, F, nt->fscale));
+  PetscCall(VecNorm(nt->F_work, NORM_INFINITY, nrm));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
+{
+  PetscBool admissible;
+  Vec       F;
+  long int  nni = 0, nfe = 0, nje = 0, nbt = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(res, sizeof *res));
+  nt->last_message[0] = 0;
+  nt->callback_error  = 0;
+  PetscCall(VecDuplicate(U, &F));
+  PetscCall(nt->residual(nt->ctx, U, F, &admissible));
+  if (!admissible) {
+    PetscCall(VecDestroy(&F));
+    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "the initial guess is inadmissible (inverted cell or non-finite residual)"));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(ScaledNorm(nt, F, &res->fnorm0));
+  res->tolerance = PetscMax(nt->rtol * res->fnorm0, nt->atol);
+  PetscCall(VecCopy(U, nt->u_work));
+  KinCall(KINSetFuncNormTol(nt->kmem, res->tolerance));
+  KinCall(KINSetNoInitSetup(nt->kmem, nt->reuse_factorization && nt->factorizations > 0 ? SUNTRUE : SUNFALSE));
+  PetscInt before = nt->factorizations;
+  int      flag   = KINSol(nt->kmem, nt->nu, KIN_LINESEARCH, nt->nuscale, nt->nfscale);
+  PetscCheck(!nt->callback_error, nt->comm, PETSC_ERR_LIB, "error inside a Newton callback (PETSc error %d)", (int)nt->callback_error);
+  KINGetNumNonlinSolvIters(nt->kmem, &nni);
+  KINGetNumFuncEvals(nt->kmem, &nfe);
+  KINGetNumJacEvals(nt->kmem, &nje);
+  KINGetNumBacktrackOps(nt->kmem, &nbt);
+  res->iterations           = (PetscInt)nni;
+  res->residual_evaluations = (PetscInt)nfe + 1;
+  res->jacobian_evaluations = (PetscInt)nje;
+  res->backtracks           = (PetscInt)nbt;
+  res->factorizations       = nt->factorizations - before;
+  /* the final residual, measured the same way as the initial one */
+  PetscCall(nt->residual(nt->ctx, nt->u_work, F, &admissible));
+  if (admissible) PetscCall(ScaledNorm(nt, F, &res->fnorm));
+  else res->fnorm = PETSC_INFINITY;
+  PetscCall(VecDestroy(&F));
+  res->converged = (PetscBool)(flag >= 0 && admissible && res->fnorm <= res->tolerance);
+  if (res->converged) {
+    PetscCall(VecCopy(nt->u_work, U));
+    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "%s", KINGetReturnFlagName(flag)));
+  } else if (flag >= 0)
+    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "Newton stalled (%s) with scaled residual %.3e above the tolerance %.3e", KINGetReturnFlagName(flag), (double)res->fnorm, (double)res->tolerance));
+  else PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "KINSOL failed: %s%s%s", KINGetReturnFlagName(flag), nt->last_message[0] ? ": " : "", nt->last_message));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonDestroy(FsiNewton *newton)
+{
+  PetscFunctionBeginUser;
+  if (!*newton) PetscFunctionReturn(0);
+  FsiNewton nt = *newton;
+  KINFree(&nt->kmem);
+  SUNLinSolFree(nt->LS);
+  SUNMatDestroy(nt->A);
+  N_VDestroy(nt->nu);
+  N_VDestroy(nt->nuscale);
+  N_VDestroy(nt->nfscale);
+  PetscCall(VecDestroy(&nt->u_work));
+  PetscCall(VecDestroy(&nt->F_work));
+  PetscCall(VecDestroy(&nt->uscale));
+  PetscCall(VecDestroy(&nt->fscale));
+  PetscCall(KSPDestroy(&nt->ksp));
+  SUNContext_Free(&nt->sunctx);
+  PetscCall(PetscFree(*newton));
+  PetscFunctionReturn(0);
+}
