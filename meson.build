@@ -58,6 +58,6 @@ libstenofsi = library('stenofsi', libstenofsi_src,
 
 stenofsi_dep = declare_dependency(link_with : libstenofsi, include_directories : inc, dependencies : deps)
 
-executable('stenofsi', 'src/main.c', dependencies : stenofsi_dep, install : true)
+stenofsi_exe = executable('stenofsi', 'src/main.c', dependencies : stenofsi_dep, install : true)
 
 subdir('tests')

@@ -28,6 +28,9 @@ struct _n_FsiRun {
   PetscReal      probe_peak_speed[FSI_MAX_PROBES], probe_peak_time[FSI_MAX_PROBES];
   PetscReal      force_last[FSI_MAX_FORCES][2];
   PetscReal      max_disp, max_disp_time, last_disp;
+  PetscInt       flux_bd[2]; /* inlet, outlet (-1 if absent) */
+  PetscReal      flux_last[2];
+  PetscReal      max_speed_last, max_speed, max_speed_time;
   PetscBool      failed;
   char           reason[512];
 };
@@ -74,6 +77,9 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   PetscCall(FsiSchemeCreate(run->prob, run->scheme_name, &run->scheme));
   PetscCall(FsiProbesLocate(run->prob->mesh, run->c.nprobes, run->c.probes, run->probes));
   PetscCall(LocateForceBoundaries(run));
+  PetscCall(FsiMeshFindBoundary(run->prob->mesh, "inlet", &run->flux_bd[0]));
+  PetscCall(FsiMeshFindBoundary(run->prob->mesh, "outlet", &run->flux_bd[1]));
+  if (!run->prob->layout->active[FSI_FIELD_V]) run->flux_bd[0] = run->flux_bd[1] = -1;
   PetscCall(FsiCaseCheckUnusedOptions(comm));
 
   PetscCall(FsiLayoutCreateGlobalVector(run->prob->layout, &run->U));
@@ -104,6 +110,9 @@ static PetscErrorCode OpenOutputs(FsiRun run)
     if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",%s_ux,%s_uy", n, n);
   }
   for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(run->series, ",%s_fx,%s_fy", run->c.forces[k], run->c.forces[k]);
+  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(run->series, ",max_speed");
+  if (run->flux_bd[0] >= 0) fprintf(run->series, ",inlet_flux");
+  if (run->flux_bd[1] >= 0) fprintf(run->series, ",outlet_flux");
   if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",max_displacement");
   fprintf(run->series, ",step_time_s\n");
   fflush(run->series);
@@ -127,8 +136,22 @@ static PetscErrorCode Measure(FsiRun run)
         run->probe_peak_time[k]  = run->t;
       }
     }
+    for (int k = 0; k < 2; k++)
+      if (run->flux_bd[k] >= 0) PetscCall(FsiBoundaryFlux(run->prob, u, run->flux_bd[k], &run->flux_last[k]));
     run->last_disp = 0;
     const FsiLayout L = run->prob->layout;
+    run->max_speed_last = 0;
+    if (L->active[FSI_FIELD_V])
+      for (PetscInt n = 0; n < run->prob->mesh->nnodes; n++) {
+        PetscInt d = L->dof[FSI_FIELD_V][n];
+        if (d < 0) continue;
+        PetscReal a = PetscRealPart(u[d]), b = PetscRealPart(u[d + 1]);
+        run->max_speed_last = PetscMax(run->max_speed_last, PetscSqrtReal(a * a + b * b));
+      }
+    if (run->max_speed_last > run->max_speed) {
+      run->max_speed      = run->max_speed_last;
+      run->max_speed_time = run->t;
+    }
     if (L->active[FSI_FIELD_XI])
       for (PetscInt n = 0; n < run->prob->mesh->nnodes; n++) {
         PetscInt  d = L->dof[FSI_FIELD_XI][n];
@@ -151,7 +174,7 @@ static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, co
 
   PetscFunctionBeginUser;
   if (run->rank) PetscFunctionReturn(0);
-  fprintf(f, "%d,%.10g,%.6g,%.8g,%d,%.4e,%d", (int)step, (double)run->t, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, run->t) : 0), (int)st->newton_iterations, (double)st->residual, (int)st->factorizations);
+  fprintf(f, "%d,%.10g,%.6g,%.12g,%d,%.4e,%d", (int)step, (double)run->t, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, run->t) : 0), (int)st->newton_iterations, (double)st->residual, (int)st->factorizations);
   for (PetscInt k = 0; k < run->c.nprobes; k++) {
     const FsiPointValues *v = &run->probe_last[k];
     if (v->fluid) fprintf(f, ",%.8e,%.8e,%.8e,%.8e", (double)v->speed, (double)v->p, (double)v->mu, (double)v->max_shear);
@@ -159,6 +182,9 @@ static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, co
     if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e,%.8e", (double)v->xi[0], (double)v->xi[1]);
   }
   for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(f, ",%.8e,%.8e", (double)run->force_last[k][0], (double)run->force_last[k][1]);
+  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(f, ",%.8e", (double)run->max_speed_last);
+  for (int k = 0; k < 2; k++)
+    if (run->flux_bd[k] >= 0) fprintf(f, ",%.10e", (double)run->flux_last[k]);
   if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e", (double)run->last_disp);
   fprintf(f, ",%.4f\n", (double)step_time);
   fflush(f);
@@ -272,6 +298,12 @@ static PetscErrorCode WriteSummary(FsiRun run)
     PetscCall(FsiJsonEndObject(&j));
   }
   PetscCall(FsiJsonEndObject(&j));
+  if (run->prob->layout->active[FSI_FIELD_V]) {
+    PetscCall(FsiJsonBeginObject(&j, "max_speed"));
+    PetscCall(FsiJsonReal(&j, "value", run->max_speed));
+    PetscCall(FsiJsonReal(&j, "time", run->max_speed_time));
+    PetscCall(FsiJsonEndObject(&j));
+  }
   if (run->prob->layout->active[FSI_FIELD_XI]) {
     PetscCall(FsiJsonBeginObject(&j, "displacement"));
     PetscCall(FsiJsonReal(&j, "max", run->max_disp));

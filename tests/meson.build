@@ -3,3 +3,18 @@ test_env = ['OMPI_ALLOW_RUN_AS_ROOT=1', 'OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1', 'OMP
 
 test_element = executable('test_element', 'test_element.c', dependencies : stenofsi_dep)
 test('element', test_element, suite : 'unit', env : test_env)
+
+test_kernels = executable('test_kernels', 'test_kernels.c', dependencies : stenofsi_dep)
+test('kernels', test_kernels, suite : 'unit', env : test_env)
+
+test_mms = executable('test_mms', 'test_mms.c', dependencies : stenofsi_dep)
+test('mms_rates', test_mms, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
+
+test_poiseuille = executable('test_poiseuille', 'test_poiseuille.c', dependencies : stenofsi_dep)
+test('poiseuille', test_poiseuille, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env)
+
+test_jacobian = executable('test_jacobian', 'test_jacobian.c', dependencies : stenofsi_dep)
+test('jacobian_fd', test_jacobian, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
+
+test('paper_rigid', python, args : [files('test_paper_rigid.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
+test('cli', python, args : [files('test_cli.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)

@@ -45,6 +45,10 @@ PetscErrorCode FsiProbesLocate(FsiMesh mesh, PetscInt n, const FsiProbeSpec *spe
  * previous state (u_old may be NULL in a steady solve). */
 PetscErrorCode FsiEvaluatePoint(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, PetscInt cell, const PetscReal xi[2], FsiPointValues *val);
 
+/* Volume flux int v . n ds through a boundary in the current configuration (m^2/s, n the
+ * fluid's outward normal; Nanson: n ds = J F^{-T} N dS). */
+PetscErrorCode FsiBoundaryFlux(FsiProblem prob, const PetscScalar *u, PetscInt boundary, PetscReal *flux);
+
 PetscErrorCode FsiNodalFieldsCreate(FsiMesh mesh, FsiNodalFields *f);
 PetscErrorCode FsiNodalFieldsCompute(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, FsiNodalFields *f);
 PetscErrorCode FsiNodalFieldsDestroy(FsiNodalFields *f);

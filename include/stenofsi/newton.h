@@ -19,6 +19,7 @@ typedef struct {
   PetscInt  iterations, residual_evaluations, jacobian_evaluations, backtracks, factorizations;
   PetscReal fnorm0, fnorm, tolerance; /* scaled max norms */
   PetscBool converged;
+  PetscBool initial_inadmissible; /* the initial guess itself was inadmissible */
   char      reason[256];
 } FsiNewtonResult;
 

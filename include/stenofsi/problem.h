@@ -92,6 +92,12 @@ struct _n_FsiProblem {
   PetscReal *mu_point;         /* [ncells][nq] viscosity coefficient when viscosity_lagged */
   PetscReal *ale_cell_factor;  /* [ncells] */
 
+  /* the Jacobian's coordinate pattern (assemble.c), shared by every matrix of the problem */
+  PetscCount   ncoo, coo_strong_offset;
+  PetscCount  *coo_cell_offset; /* [ncells] */
+  PetscInt    *coo_i, *coo_j;
+  PetscScalar *coo_values;
+
   FsiAssemblyMask mask;
   FsiJacobianType jacobian_type;
   PetscReal       fd_relative_step;

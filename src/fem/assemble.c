@@ -164,12 +164,15 @@ static PetscErrorCode FluidPoint(FsiProblem prob, const CellData *cd, PetscReal 
 
   PetscFunctionBeginUser;
   PetscCall(PetscMemzero(pt, sizeof *pt));
+  /* only what the kernel variant reads */
   InterpolateVector(pb, cd->v, pt->v, pt->grad_v);
-  InterpolateVector(pb, cd->v_old, pt->v_old, dummy);
-  InterpolateVector(pb, cd->geometry_given ? cd->xi_geo : cd->xi, pt->xi, pt->grad_xi);
-  InterpolateVector(pb, cd->xi_old, pt->xi_old, dummy);
-  InterpolateVector(pb, cd->w, pt->w_given, dummy);
-  InterpolateVector(pb, cd->v_conv, pt->v_conv, dummy);
+  if (!prob->fluid.steady) InterpolateVector(pb, cd->v_old, pt->v_old, dummy);
+  if (cd->has_xi) {
+    InterpolateVector(pb, cd->geometry_given ? cd->xi_geo : cd->xi, pt->xi, pt->grad_xi);
+    if (!prob->fluid.steady && !prob->fluid.mesh_velocity_given) InterpolateVector(pb, cd->xi_old, pt->xi_old, dummy);
+  }
+  if (prob->fluid.mesh_velocity_given) InterpolateVector(pb, cd->w, pt->w_given, dummy);
+  if (prob->fluid.convection_lagged) InterpolateVector(pb, cd->v_conv, pt->v_conv, dummy);
   pt->p = 0;
   for (PetscInt i = 0; i < 3; i++) pt->p += pb->N1[i] * cd->p[i];
   pt->mu_given = mu_given;
@@ -369,10 +372,14 @@ static PetscErrorCode CellJacobianFD(FsiProblem prob, CellData *cd, PetscReal *K
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   PetscCall(PetscArrayzero(Ke, MAX_SLOTS * MAX_SLOTS));
+  /* the residual varies with xi on the scale of the cell (through grad xi): step by the cell size */
+  PetscReal hcell = 0;
+  for (PetscInt a = 0; a < 3; a++) hcell = PetscMax(hcell, PetscAbsReal(cd->xe[a][0] - cd->xe[(a + 1) % 3][0]) + PetscAbsReal(cd->xe[a][1] - cd->xe[(a + 1) % 3][1]));
   for (PetscInt s = 0; s < cd->nslots; s++) {
     if (cd->cols[s] < 0) continue;
     PetscReal *u = SlotValue(cd, s), u0 = *u;
-    PetscReal  h = prob->fd_relative_step * (PetscAbsReal(u0) + prob->scale[cd->field[s]]);
+    PetscReal  scale = cd->field[s] == FSI_FIELD_XI ? PetscMax(prob->scale[FSI_FIELD_XI], hcell) : prob->scale[cd->field[s]];
+    PetscReal  h     = prob->fd_relative_step * (PetscAbsReal(u0) + scale);
     *u           = u0 + h;
     PetscCall(CellResidual(prob, cd, Rp, ok));
     if (*ok) {
@@ -553,92 +560,113 @@ PetscErrorCode FsiProblemResidual(FsiProblem prob, Vec U, Vec F, PetscBool *admi
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode StrongJacobian(FsiProblem prob, Mat J)
-{
-  const FsiLayout L = prob->layout;
-
-  PetscFunctionBeginUser;
-  for (PetscInt k = 0; k < L->nstrong; k++) {
-    const FsiStrongRow *s = &L->strong[k];
-    PetscCall(MatSetValue(J, s->row, s->row, 1.0, ADD_VALUES));
-    if (s->kind == FSI_STRONG_KINEMATIC) {
-      PetscReal dxi = (prob->steady || prob->mesh_velocity_loc) ? 0.0 : -1.0 / prob->dt;
-      PetscCall(MatSetValue(J, s->row, s->xi_col, dxi, ADD_VALUES));
-    }
-  }
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode FsiProblemJacobian(FsiProblem prob, Vec U, Mat J)
 {
-  LocalArrays    la;
-  PetscReal     *Ke;
-  PetscLogDouble t0, t1;
+  const FsiLayout L = prob->layout;
+  LocalArrays     la;
+  PetscReal      *Ke;
+  PetscScalar    *val = prob->coo_values;
+  PetscLogDouble  t0, t1;
 
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
   PetscCall(PetscMalloc1(MAX_SLOTS * MAX_SLOTS, &Ke));
-  PetscCall(MatZeroEntries(J));
   PetscCall(GetLocalArrays(prob, U, &la));
   for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
     CellData  cd;
     PetscBool ok;
-    if (!CellSelected(prob, c)) continue;
+    if (prob->part.cell_owner[c] != prob->part.rank) continue;
+    PetscCount off = prob->coo_cell_offset[c];
     GatherCell(prob, &la, c, &cd);
+    if (!CellSelected(prob, c)) {
+      for (PetscInt k = 0; k < cd.nslots * cd.nslots; k++) val[off + k] = 0;
+      continue;
+    }
     PetscCall(CellJacobian(prob, &cd, Ke, &ok));
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Jacobian requested at an inadmissible state (cell %" PetscInt_FMT ")", c);
-    /* compact the MAX_SLOTS stride to nslots for MatSetValues */
     for (PetscInt r = 0; r < cd.nslots; r++)
-      for (PetscInt s = 0; s < cd.nslots; s++) Ke[r * cd.nslots + s] = Ke[r * MAX_SLOTS + s];
-    PetscCall(MatSetValues(J, cd.nslots, cd.rows, cd.nslots, cd.cols, Ke, ADD_VALUES));
+      for (PetscInt s = 0; s < cd.nslots; s++) val[off + r * cd.nslots + s] = Ke[r * MAX_SLOTS + s];
   }
   PetscCall(RestoreLocalArrays(prob, &la));
   PetscCall(PetscFree(Ke));
-  if (prob->mask.strong) PetscCall(StrongJacobian(prob, J));
-  PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  for (PetscInt k = 0; k < L->nstrong; k++) {
+    const FsiStrongRow *st  = &L->strong[k];
+    PetscCount          off = prob->coo_strong_offset + 2 * k;
+    val[off]                = prob->mask.strong ? 1.0 : 0.0;
+    val[off + 1]            = (prob->mask.strong && st->kind == FSI_STRONG_KINEMATIC && !prob->steady && !prob->mesh_velocity_loc) ? -1.0 / prob->dt : 0.0;
+  }
+  PetscCall(MatSetValuesCOO(J, val, INSERT_VALUES));
   PetscCall(PetscTime(&t1));
   prob->timers.assembly += t1 - t0;
   PetscFunctionReturn(0);
 }
 
-/* The matrix, preallocated from the mesh once: every (row, column) pair an element or a
- * strong row can touch, whatever the mask, so that the pattern never changes and MUMPS
- * keeps its symbolic factorization. */
-PetscErrorCode FsiProblemCreateMatrix(FsiProblem prob, Mat *J)
+/* The matrix and its coordinate (COO) pattern, built once from the mesh: every (row, column)
+ * pair an owned cell or a strong row can touch, whatever the mask, so that the pattern never
+ * changes and MUMPS keeps its symbolic factorization.  Each Jacobian assembly then hands
+ * PETSc one array of values in the same order (MatSetValuesCOO): no searching. */
+static PetscErrorCode BuildCOO(FsiProblem prob)
 {
-  const FsiLayout L = prob->layout;
-  Mat             pre;
+  const FsiLayout L  = prob->layout;
   LocalArrays     la = {0};
-  PetscScalar     zeros[MAX_SLOTS * MAX_SLOTS] = {0};
-  PetscInt        nown = L->rend - L->rstart;
+  PetscCount      n  = 0;
 
   PetscFunctionBeginUser;
-  PetscCall(MatCreate(prob->comm, &pre));
-  PetscCall(MatSetType(pre, MATPREALLOCATOR));
-  PetscCall(MatSetSizes(pre, nown, nown, L->N, L->N));
-  PetscCall(MatSetUp(pre));
+  PetscCall(PetscMalloc1(prob->mesh->ncells + 1, &prob->coo_cell_offset));
+  for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
+    CellData cd;
+    prob->coo_cell_offset[c] = n;
+    if (prob->part.cell_owner[c] != prob->part.rank) continue;
+    GatherCell(prob, &la, c, &cd); /* structure only: la holds no arrays */
+    n += cd.nslots * cd.nslots;
+  }
+  prob->coo_strong_offset = n;
+  for (PetscInt k = 0; k < L->nstrong; k++) n += 2;
+  prob->ncoo = n;
+  PetscCall(PetscMalloc1(n, &prob->coo_i));
+  PetscCall(PetscMalloc1(n, &prob->coo_j));
+  PetscCall(PetscCalloc1(n, &prob->coo_values));
   for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
     CellData cd;
     if (prob->part.cell_owner[c] != prob->part.rank) continue;
-    GatherCell(prob, &la, c, &cd); /* structure only: la holds no arrays */
-    PetscCall(MatSetValues(pre, cd.nslots, cd.rows, cd.nslots, cd.cols, zeros, INSERT_VALUES));
+    GatherCell(prob, &la, c, &cd);
+    PetscCount off = prob->coo_cell_offset[c];
+    for (PetscInt r = 0; r < cd.nslots; r++)
+      for (PetscInt q = 0; q < cd.nslots; q++) {
+        prob->coo_i[off + r * cd.nslots + q] = cd.rows[r];
+        prob->coo_j[off + r * cd.nslots + q] = cd.cols[q];
+      }
   }
   for (PetscInt k = 0; k < L->nstrong; k++) {
-    const FsiStrongRow *s = &L->strong[k];
-    PetscCall(MatSetValue(pre, s->row, s->row, 0.0, INSERT_VALUES));
-    if (s->kind == FSI_STRONG_KINEMATIC) PetscCall(MatSetValue(pre, s->row, s->xi_col, 0.0, INSERT_VALUES));
+    const FsiStrongRow *st = &L->strong[k];
+    PetscCount          off = prob->coo_strong_offset + 2 * k;
+    prob->coo_i[off]        = st->row;
+    prob->coo_j[off]        = st->row;
+    prob->coo_i[off + 1]    = st->kind == FSI_STRONG_KINEMATIC ? st->row : -1;
+    prob->coo_j[off + 1]    = st->kind == FSI_STRONG_KINEMATIC ? st->xi_col : -1;
   }
-  PetscCall(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemCreateMatrix(FsiProblem prob, Mat *J)
+{
+  const FsiLayout L    = prob->layout;
+  PetscInt        nown = L->rend - L->rstart;
+
+  PetscFunctionBeginUser;
+  if (!prob->coo_i) PetscCall(BuildCOO(prob));
   PetscCall(MatCreate(prob->comm, J));
   PetscCall(MatSetType(*J, MATAIJ));
   PetscCall(MatSetSizes(*J, nown, nown, L->N, L->N));
-  PetscCall(MatSetUp(*J));
-  PetscCall(MatPreallocatorPreallocate(pre, PETSC_TRUE, *J));
-  PetscCall(MatDestroy(&pre));
-  PetscCall(MatSetOption(*J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
-  PetscCall(MatSetOption(*J, MAT_KEEP_NONZERO_PATTERN, PETSC_TRUE));
+  {
+    /* MatSetPreallocationCOO may modify the index arrays it is given */
+    PetscInt *i, *j;
+    PetscCall(PetscMalloc2(prob->ncoo, &i, prob->ncoo, &j));
+    PetscCall(PetscArraycpy(i, prob->coo_i, prob->ncoo));
+    PetscCall(PetscArraycpy(j, prob->coo_j, prob->ncoo));
+    PetscCall(MatSetPreallocationCOO(*J, prob->ncoo, i, j));
+    PetscCall(PetscFree2(i, j));
+  }
   PetscFunctionReturn(0);
 }
 

@@ -234,6 +234,10 @@ PetscErrorCode FsiProblemDestroy(FsiProblem *prob)
   PetscCall(VecDestroy(&p->mesh_velocity_loc));
   PetscCall(VecDestroy(&p->convection_loc));
   PetscCall(PetscFree(p->mu_point));
+  PetscCall(PetscFree(p->coo_cell_offset));
+  PetscCall(PetscFree(p->coo_i));
+  PetscCall(PetscFree(p->coo_j));
+  PetscCall(PetscFree(p->coo_values));
   PetscCall(PetscFree(p->ale_cell_factor));
   PetscCall(PetscFree(p->solid));
   PetscCall(PetscFree(p->region_incompressible));

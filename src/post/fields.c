@@ -92,6 +92,44 @@ PetscErrorCode FsiEvaluatePoint(FsiProblem prob, const PetscScalar *u, const Pet
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiBoundaryFlux(FsiProblem prob, const PetscScalar *u, PetscInt boundary, PetscReal *flux)
+{
+  const FsiMesh      mesh = prob->mesh;
+  const FsiBoundary *bd   = &mesh->boundaries[boundary];
+
+  PetscFunctionBeginUser;
+  *flux = 0;
+  for (PetscInt f = 0; f < bd->nfacets; f++) {
+    PetscInt c = bd->facet_cell[2 * f], e = bd->facet_edge[2 * f];
+    if (c < 0 || mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    PetscReal xe[6][2];
+    for (PetscInt a = 0; a < 6; a++)
+      for (int i = 0; i < 2; i++) xe[a][i] = mesh->x[2 * mesh->cells[6 * c + a] + i];
+    for (PetscInt g = 0; g < prob->qline.n; g++) {
+      PetscReal     xi[2], dxi[2], dN[6][2], T[2] = {0, 0}, N[2], cof[2][2];
+      FsiFluidPoint pt;
+      FsiFluidState st;
+      PetscBool     ok;
+      FsiEdgePoint(e, prob->qline.s[g], xi, dxi);
+      FsiP2Basis(xi, NULL, dN);
+      for (PetscInt a = 0; a < 6; a++)
+        for (int i = 0; i < 2; i++) T[i] += xe[a][i] * (dN[a][0] * dxi[0] + dN[a][1] * dxi[1]);
+      N[0] = T[1]; /* outward reference normal times dS/ds (counter-clockwise cell) */
+      N[1] = -T[0];
+      PetscCall(FsiProblemFluidPointAt(prob, u, NULL, c, xi, &pt, &st, &ok));
+      PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted cell in flux evaluation");
+      /* J F^{-T} = cof F */
+      cof[0][0] = st.F[1][1];
+      cof[0][1] = -st.F[1][0];
+      cof[1][0] = -st.F[0][1];
+      cof[1][1] = st.F[0][0];
+      const PetscReal n0 = cof[0][0] * N[0] + cof[0][1] * N[1], n1 = cof[1][0] * N[0] + cof[1][1] * N[1];
+      *flux += prob->qline.w[g] * (pt.v[0] * n0 + pt.v[1] * n1);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiNodalFieldsCreate(FsiMesh mesh, FsiNodalFields *f)
 {
   PetscInt n = mesh->nnodes;

@@ -2,11 +2,19 @@
  * residual, fluid, mesh and wall together, with the exact Jacobian. */
 #include <stenofsi/scheme.h>
 
+typedef enum { PREDICTOR_PREVIOUS = 0, PREDICTOR_LINEAR = 1 } Predictor;
+static const char *const Predictors[] = {"previous", "linear", "Predictor", "PREDICTOR_", NULL};
+
 typedef struct {
   Mat       J;
   FsiNewton newton;
   Vec       uscale, fscale;
   PetscReal scaled_dt; /* the step size the scaling was computed for */
+  Predictor predictor;
+  Vec       U_prev;   /* the U_old of the last converged step, at time t_prev */
+  PetscReal t_prev;
+  PetscReal t_solved; /* the time the last converged step reached */
+  PetscBool have_prev;
 } Monolithic;
 
 static PetscErrorCode MonolithicSetUp(FsiScheme s)
@@ -23,6 +31,13 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
   PetscCall(FsiNewtonCreate(prob->comm, m->uscale, m->J, FsiProblemResidualCallback, FsiProblemJacobianCallback, prob, &prob->timers, &m->newton));
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));
   m->scaled_dt = -1;
+  m->predictor = PREDICTOR_PREVIOUS;
+  PetscInt pred = (PetscInt)m->predictor;
+  PetscOptionsBegin(prob->comm, NULL, "Monolithic scheme", NULL);
+  PetscCall(PetscOptionsEList("-predictor", "initial guess of each step: previous (the last state) or linear (extrapolated from the last two)", NULL, Predictors, 2, Predictors[pred], &pred, NULL));
+  PetscOptionsEnd();
+  m->predictor = (Predictor)pred;
+  PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->U_prev));
   PetscFunctionReturn(0);
 }
 
@@ -36,6 +51,9 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U_old, Vec U, PetscReal t_
   prob->mask = (FsiAssemblyMask){PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE};
   PetscCall(FsiProblemSetStep(prob, U_old, t_new, dt));
   PetscCall(VecCopy(U_old, U)); /* the previous state is the initial guess */
+  const PetscReal t_old = t_new - dt;
+  /* extrapolate only when U_old is the state the last converged step produced */
+  const PetscBool extrapolate = (PetscBool)(m->predictor == PREDICTOR_LINEAR && m->have_prev && !prob->steady && PetscAbsReal(t_old - m->t_solved) <= 1e-9 * dt);
   if (m->scaled_dt != dt) {
     /* the row scales depend on dt (inertia, kinematic rows): recompute when it changes */
     PetscBool admissible;
@@ -46,7 +64,22 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U_old, Vec U, PetscReal t_
     PetscCall(FsiNewtonSetScaling(m->newton, m->uscale, m->fscale));
     m->scaled_dt = dt;
   }
+  if (extrapolate) {
+    /* U = U_old + r (U_old - U_prev), r = dt / (t_old - t_prev) */
+    const PetscReal r = dt / (t_old - m->t_prev);
+    PetscCall(VecAXPBYPCZ(U, -r, 1 + r, 0.0, m->U_prev, U_old));
+  }
   PetscCall(FsiNewtonSolve(m->newton, U, &res));
+  if (extrapolate && res.initial_inadmissible) { /* the extrapolation inverted a cell: start from U_old */
+    PetscCall(VecCopy(U_old, U));
+    PetscCall(FsiNewtonSolve(m->newton, U, &res));
+  }
+  if (res.converged) {
+    PetscCall(VecCopy(U_old, m->U_prev));
+    m->t_prev    = t_old;
+    m->t_solved  = t_new;
+    m->have_prev = PETSC_TRUE;
+  }
   st->newton_iterations = res.iterations;
   st->factorizations    = res.factorizations;
   st->backtracks        = res.backtracks;
@@ -67,6 +100,7 @@ static PetscErrorCode MonolithicDestroy(FsiScheme s)
   PetscCall(MatDestroy(&m->J));
   PetscCall(VecDestroy(&m->uscale));
   PetscCall(VecDestroy(&m->fscale));
+  PetscCall(VecDestroy(&m->U_prev));
   PetscCall(PetscFree(s->data));
   PetscFunctionReturn(0);
 }

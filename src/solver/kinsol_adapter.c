@@ -328,6 +328,7 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   PetscCall(VecDuplicate(U, &F));
   PetscCall(nt->residual(nt->ctx, U, F, &admissible));
   if (!admissible) {
+    res->initial_inadmissible = PETSC_TRUE;
     PetscCall(VecDestroy(&F));
     PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "the initial guess is inadmissible (inverted cell or non-finite residual)"));
     PetscFunctionReturn(0);

@@ -1,0 +1,30 @@
+// Rectangular channel [0, Lx] x [0, Ly] with a structured triangular mesh (n_y cells across,
+// n_x = round(n_y Lx / Ly) along), for verification.
+// names = 0: "dirichlet" on left, bottom, top and "traction" on the right (manufactured solutions);
+// names = 1: "inlet" left, "wall" bottom and top, "traction" right (Poiseuille flow);
+// names = 2: "inlet" left, "wall" bottom and top, "outlet" right.
+If (!Exists(Lx)) Lx = 1; EndIf
+If (!Exists(Ly)) Ly = 1; EndIf
+If (!Exists(n)) n = 8; EndIf
+If (!Exists(names)) names = 0; EndIf
+nx = Round(n * Lx / Ly);
+Point(1) = {0, 0, 0}; Point(2) = {Lx, 0, 0}; Point(3) = {Lx, Ly, 0}; Point(4) = {0, Ly, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+Transfinite Curve{1, 3} = nx + 1;
+Transfinite Curve{2, 4} = n + 1;
+Transfinite Surface{1} Alternate;
+Physical Surface("fluid") = {1};
+If (names == 0)
+  Physical Curve("dirichlet") = {1, 3, 4};
+  Physical Curve("traction") = {2};
+Else
+  Physical Curve("inlet") = {4};
+  Physical Curve("wall") = {1, 3};
+  If (names == 1)
+    Physical Curve("traction") = {2};
+  Else
+    Physical Curve("outlet") = {2};
+  EndIf
+EndIf

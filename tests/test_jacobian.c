@@ -1,0 +1,161 @@
+/* The assembled analytic Jacobian against element-wise central differences of the
+ * residual, block by block (rows of one field x columns of another), at a random state
+ * with a nonzero mesh displacement; and a Taylor test of the whole residual
+ * (||F(U + e d) - F(U) - e J d|| must fall like e^2).
+ *
+ * Configurations: the stenosis lumen alone with the mesh displacement as an unknown
+ * (fluid Jacobian with its ALE shape derivatives, Carreau law), transient and steady. */
+#include "fixtures.h"
+
+typedef struct {
+  const char *name;
+  const char *mesh;
+  PetscReal   size_factor;
+  PetscInt    regions;
+  PetscBool   steady;
+  FsiViscosityKind visc;
+} Config;
+
+static PetscErrorCode RandomState(FsiProblem prob, unsigned long *seed, Vec U)
+{
+  const FsiLayout L    = prob->layout;
+  const FsiMesh   mesh = prob->mesh;
+
+  PetscFunctionBeginUser;
+  for (PetscInt n = 0; n < mesh->nnodes; n++)
+    for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
+      PetscInt d = L->dof[f][n];
+      if (d < 0) continue;
+      for (PetscInt c = 0; c < L->ncomp[f]; c++) {
+        /* keep every cell valid: mesh displacements of a few percent of the smallest cell */
+        PetscReal amp = f == FSI_FIELD_XI ? 0.03 * mesh->hmin : prob->scale[f];
+        PetscReal val = amp * TestRandom(seed);
+        if (f == FSI_FIELD_PHS) val += FsiSolidRestPressure(&prob->solid[0]);
+        if (d + c >= L->rstart && d + c < L->rend) PetscCall(VecSetValue(U, d + c, val, INSERT_VALUES));
+      }
+    }
+  PetscCall(VecAssemblyBegin(U));
+  PetscCall(VecAssemblyEnd(U));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CheckConfig(const Config *cfg)
+{
+  FsiMesh         mesh;
+  FsiProblem      prob;
+  const char     *names[]  = {"regions"};
+  const PetscReal values[] = {(PetscReal)cfg->regions};
+  unsigned long   seed     = 2024;
+
+  PetscFunctionBeginUser;
+  PetscCall(TestLoadMesh(cfg->mesh, cfg->size_factor, 1, names, values, &mesh));
+  PetscCall(FsiProblemCreate(PETSC_COMM_WORLD, mesh, &prob));
+  prob->visc.kind                        = cfg->visc;
+  prob->steady                           = cfg->steady;
+  prob->layout_options.force_mesh_motion = PETSC_TRUE;
+  PetscCall(FsiProblemSetUp(prob));
+  prob->scale[FSI_FIELD_V] = 0.05;
+  prob->scale[FSI_FIELD_P] = 5;
+
+  Vec U, U_old, d, F0, F1, Jd, fscale, uscale;
+  Mat Ja, Jf;
+  PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &U));
+  PetscCall(VecDuplicate(U, &U_old));
+  PetscCall(VecDuplicate(U, &d));
+  PetscCall(VecDuplicate(U, &F0));
+  PetscCall(VecDuplicate(U, &F1));
+  PetscCall(VecDuplicate(U, &Jd));
+  PetscCall(VecDuplicate(U, &fscale));
+  PetscCall(VecDuplicate(U, &uscale));
+  PetscCall(RandomState(prob, &seed, U_old));
+  PetscCall(RandomState(prob, &seed, U));
+  PetscCall(FsiProblemSetStep(prob, U_old, 0.01, 0.01));
+  PetscCall(FsiProblemCreateMatrix(prob, &Ja));
+  PetscCall(FsiProblemCreateMatrix(prob, &Jf));
+  prob->jacobian_type = FSI_JACOBIAN_ANALYTIC;
+  PetscCall(FsiProblemJacobian(prob, U, Ja));
+  prob->jacobian_type = FSI_JACOBIAN_FD;
+  PetscCall(FsiProblemJacobian(prob, U, Jf));
+  prob->jacobian_type = FSI_JACOBIAN_ANALYTIC;
+
+  /* block errors */
+  IS is[FSI_NFIELDS];
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
+    FsiField fld = (FsiField)f;
+    if (prob->layout->active[f]) PetscCall(FsiLayoutCreateFieldIS(prob->layout, 1, &fld, 0, &is[f]));
+  }
+  for (PetscInt r = 0; r < FSI_NFIELDS; r++)
+    for (PetscInt c = 0; c < FSI_NFIELDS; c++) {
+      if (!prob->layout->active[r] || !prob->layout->active[c]) continue;
+      Mat       A, B;
+      PetscReal na, nd;
+      PetscCall(MatCreateSubMatrix(Ja, is[r], is[c], MAT_INITIAL_MATRIX, &A));
+      PetscCall(MatCreateSubMatrix(Jf, is[r], is[c], MAT_INITIAL_MATRIX, &B));
+      PetscCall(MatNorm(A, NORM_FROBENIUS, &na));
+      PetscCall(MatAXPY(B, -1.0, A, DIFFERENT_NONZERO_PATTERN));
+      PetscCall(MatNorm(B, NORM_FROBENIUS, &nd));
+      char label[160];
+      if (na > 0) {
+        PetscCall(PetscSNPrintf(label, sizeof label, "%s: block %s rows x %s cols, |J - J_fd|/|J|", cfg->name, FsiFieldNames[r], FsiFieldNames[c]));
+        CHECK_LE(label, nd / na, 1e-6);
+      } else {
+        PetscCall(PetscSNPrintf(label, sizeof label, "%s: block %s rows x %s cols is zero, |J_fd|", cfg->name, FsiFieldNames[r], FsiFieldNames[c]));
+        CHECK_LE(label, nd, 1e-8);
+      }
+      PetscCall(MatDestroy(&A));
+      PetscCall(MatDestroy(&B));
+    }
+  for (PetscInt f = 0; f < FSI_NFIELDS; f++)
+    if (prob->layout->active[f]) PetscCall(ISDestroy(&is[f]));
+
+  /* Taylor test in the Newton scaling */
+  {
+    PetscBool ok;
+    PetscReal r[4], eps[4] = {1e-2, 5e-3, 2.5e-3, 1.25e-3};
+    PetscCall(FsiProblemNewtonScaling(prob, Ja, uscale, fscale));
+    PetscCall(RandomState(prob, &seed, d));
+    PetscCall(FsiProblemResidual(prob, U, F0, &ok));
+    PetscCall(MatMult(Ja, d, Jd));
+    for (int k = 0; k < 4; k++) {
+      Vec Ue;
+      PetscCall(VecDuplicate(U, &Ue));
+      PetscCall(VecWAXPY(Ue, eps[k], d, U));
+      PetscCall(FsiProblemResidual(prob, Ue, F1, &ok));
+      PetscCall(VecAXPY(F1, -1.0, F0));
+      PetscCall(VecAXPY(F1, -eps[k], Jd));
+      PetscCall(VecPointwiseMult(F1, F1, fscale));
+      PetscCall(VecNorm(F1, NORM_2, &r[k]));
+      PetscCall(VecDestroy(&Ue));
+    }
+    PetscReal slope = PetscLog2Real(r[2] / r[3]);
+    PetscPrintf(PETSC_COMM_WORLD, "     %s: Taylor remainders %.3e %.3e %.3e %.3e\n", cfg->name, (double)r[0], (double)r[1], (double)r[2], (double)r[3]);
+    char label[160];
+    PetscCall(PetscSNPrintf(label, sizeof label, "%s: Taylor test slope", cfg->name));
+    CHECK_GE(label, slope, 1.9);
+  }
+  PetscCall(MatDestroy(&Ja));
+  PetscCall(MatDestroy(&Jf));
+  PetscCall(VecDestroy(&U));
+  PetscCall(VecDestroy(&U_old));
+  PetscCall(VecDestroy(&d));
+  PetscCall(VecDestroy(&F0));
+  PetscCall(VecDestroy(&F1));
+  PetscCall(VecDestroy(&Jd));
+  PetscCall(VecDestroy(&fscale));
+  PetscCall(VecDestroy(&uscale));
+  PetscCall(FsiProblemDestroy(&prob));
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv)
+{
+  const char *geo = "../meshes/stenosis2d.geo"; /* relative to tests/ */
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  const Config configs[] = {
+    {"fluid+ALE, transient, Carreau", geo, 4.0, 1, PETSC_FALSE, FSI_VISCOSITY_CARREAU},
+    {"fluid+ALE, steady, Carreau", geo, 4.0, 1, PETSC_TRUE, FSI_VISCOSITY_CARREAU},
+  };
+  for (size_t k = 0; k < sizeof configs / sizeof configs[0]; k++) PetscCall(CheckConfig(&configs[k]));
+  PetscCall(PetscFinalize());
+  return TEST_RESULT();
+}

@@ -1,0 +1,238 @@
+/* Pointwise kernels against central differences: every linearisation (fluid with Carreau
+ * and ALE terms, mesh extension, wall laws) and every law's derivative (viscosity, wall
+ * stress = dW/dF), at random states; and the wall's stress-free rest state. */
+#include <stenofsi/fluid.h>
+#include <stenofsi/ale.h>
+#include <stenofsi/wall.h>
+#include "testing.h"
+
+#define NSTATES 20
+
+static double RelErr(const double *a, const double *b, int n)
+{
+  double num = 0, den = 0;
+  for (int i = 0; i < n; i++) {
+    num += (a[i] - b[i]) * (a[i] - b[i]);
+    den += a[i] * a[i];
+  }
+  return den > 0 ? PetscSqrtReal(num / den) : PetscSqrtReal(num);
+}
+
+static void RandomFluidPoint(unsigned long *s, FsiFluidPoint *pt)
+{
+  for (int i = 0; i < 2; i++) {
+    pt->v[i]       = 0.1 * TestRandom(s);
+    pt->v_old[i]   = 0.1 * TestRandom(s);
+    pt->xi[i]      = 1e-4 * TestRandom(s);
+    pt->xi_old[i]  = 1e-4 * TestRandom(s);
+    pt->w_given[i] = 0.01 * TestRandom(s);
+    pt->v_conv[i]  = 0.1 * TestRandom(s);
+    pt->body_force[i] = 10 * TestRandom(s);
+    for (int j = 0; j < 2; j++) {
+      pt->grad_v[i][j]  = 50 * TestRandom(s);
+      pt->grad_xi[i][j] = 0.2 * TestRandom(s);
+    }
+  }
+  pt->p        = 5 * TestRandom(s);
+  pt->mu_given = 0.01;
+}
+
+/* Pack the fluid residual into one array: f0 (2), f1 (4), fq (1). */
+static void FluidPack(const FsiFluidParams *par, const FsiFluidPoint *pt, double r[7])
+{
+  FsiFluidState st;
+  PetscReal     f0[2], f1[2][2], fq;
+  FsiFluidSetup(par, pt, &st);
+  FsiFluidResidual(par, pt, &st, f0, f1, &fq);
+  r[0] = f0[0]; r[1] = f0[1];
+  r[2] = f1[0][0]; r[3] = f1[0][1]; r[4] = f1[1][0]; r[5] = f1[1][1];
+  r[6] = fq;
+}
+
+static void FluidPerturb(FsiFluidPoint *pt, const FsiFluidDirection *d, double eps)
+{
+  for (int i = 0; i < 2; i++) {
+    pt->v[i] += eps * d->v[i];
+    pt->xi[i] += eps * d->xi[i];
+    for (int j = 0; j < 2; j++) {
+      pt->grad_v[i][j] += eps * d->grad_v[i][j];
+      pt->grad_xi[i][j] += eps * d->grad_xi[i][j];
+    }
+  }
+  pt->p += eps * d->p;
+}
+
+static double FluidCheck(const FsiFluidParams *par, unsigned long *s)
+{
+  double worst = 0;
+  for (int k = 0; k < NSTATES; k++) {
+    FsiFluidPoint     pt, pp, pm;
+    FsiFluidDirection d;
+    FsiFluidState     st;
+    RandomFluidPoint(s, &pt);
+    for (int i = 0; i < 2; i++) {
+      d.v[i]  = 0.1 * TestRandom(s);
+      d.xi[i] = 1e-4 * TestRandom(s);
+      for (int j = 0; j < 2; j++) {
+        d.grad_v[i][j]  = 50 * TestRandom(s);
+        d.grad_xi[i][j] = 0.2 * TestRandom(s);
+      }
+    }
+    d.p = 5 * TestRandom(s);
+    FsiFluidSetup(par, &pt, &st);
+    PetscReal df0[2], df1[2][2], dfq;
+    FsiFluidLinearized(par, &pt, &st, &d, df0, df1, &dfq);
+    double lin[7] = {df0[0], df0[1], df1[0][0], df1[0][1], df1[1][0], df1[1][1], dfq}, rp[7], rm[7], fd[7];
+    const double eps = 1e-6;
+    pp = pt;
+    pm = pt;
+    FluidPerturb(&pp, &d, eps);
+    FluidPerturb(&pm, &d, -eps);
+    FluidPack(par, &pp, rp);
+    FluidPack(par, &pm, rm);
+    for (int i = 0; i < 7; i++) fd[i] = (rp[i] - rm[i]) / (2 * eps);
+    worst = PetscMax(worst, RelErr(lin, fd, 7));
+  }
+  return worst;
+}
+
+static void RandomGrad(unsigned long *s, double scale, PetscReal H[2][2])
+{
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) H[i][j] = scale * TestRandom(s);
+}
+
+int main(int argc, char **argv)
+{
+  unsigned long s = 12345;
+  char          label[160];
+
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  FsiViscosityParams carreau = {.kind = FSI_VISCOSITY_CARREAU, .mu = 0.00345, .mu0 = 0.056, .mu_inf = 0.00345, .lambda = 3.313, .n = 0.3568};
+  FsiViscosityParams newton  = {.kind = FSI_VISCOSITY_NEWTONIAN, .mu = 0.004};
+
+  /* viscosity: dmu/dgamma2 against central differences, over shear rates 1e-3 .. 1e3 1/s */
+  {
+    double worst = 0;
+    for (int k = -3; k <= 3; k++) {
+      /* the step follows the scale on which mu varies, g2 + 1/lambda^2 */
+      PetscReal g2 = PetscPowReal(10.0, 2 * k), mu, dmu, mup, mum, h = 1e-5 * (g2 + 1 / (carreau.lambda * carreau.lambda));
+      FsiViscosityEval(&carreau, g2, &mu, &dmu);
+      FsiViscosityEval(&carreau, g2 + h, &mup, NULL);
+      FsiViscosityEval(&carreau, g2 - h, &mum, NULL);
+      worst = PetscMax(worst, PetscAbsReal((mup - mum) / (2 * h) - dmu) / PetscAbsReal(dmu));
+    }
+    CHECK_LE("Carreau dmu/dgamma2 against central differences (rel.)", worst, 1e-6);
+    PetscReal mu0, mub;
+    FsiViscosityEval(&carreau, 0, &mu0, NULL);
+    FsiViscosityEval(&carreau, 1e12, &mub, NULL);
+    CHECK_LE("Carreau: mu(0) = mu_0", PetscAbsReal(mu0 - 0.056), 1e-15);
+    CHECK_LE("Carreau: mu(gamma -> inf) -> mu_inf", PetscAbsReal(mub - 0.00345), 1e-5);
+  }
+
+  /* fluid kernel, every variant */
+  struct {
+    const char *name;
+    FsiFluidParams par;
+  } variants[] = {
+    {"fluid: transient, Carreau, implicit ALE (monolithic)", {.rho = 1056, .dt = 0.01, .visc = &carreau}},
+    {"fluid: steady, Carreau", {.rho = 1056, .dt = 0.01, .steady = PETSC_TRUE, .visc = &carreau}},
+    {"fluid: transient, Newtonian, pressure penalty", {.rho = 1000, .dt = 1e-3, .pressure_penalty = 1e-3, .visc = &newton}},
+    {"fluid: partitioned variant (lagged mu, Oseen, given w)", {.rho = 1056, .dt = 0.01, .viscosity_lagged = PETSC_TRUE, .convection_lagged = PETSC_TRUE, .mesh_velocity_given = PETSC_TRUE, .visc = &carreau}},
+  };
+  for (size_t k = 0; k < sizeof variants / sizeof variants[0]; k++) {
+    PetscCall(PetscSNPrintf(label, sizeof label, "%s (rel.)", variants[k].name));
+    CHECK_LE(label, FluidCheck(&variants[k].par, &s), 1e-6);
+  }
+
+  /* ALE extension */
+  {
+    FsiAleParams pars[3] = {{FSI_ALE_UNIFORM, 1}, {FSI_ALE_SIZE, 2}, {FSI_ALE_JACOBIAN, 2}};
+    for (int k = 0; k < 3; k++) {
+      double worst = 0;
+      for (int t = 0; t < NSTATES; t++) {
+        PetscReal H[2][2], dH[2][2], Hp[2][2], Hm[2][2], f1p[2][2], f1m[2][2], df1[2][2];
+        RandomGrad(&s, 0.3, H);
+        RandomGrad(&s, 1.0, dH);
+        const double eps = 1e-6;
+        for (int i = 0; i < 2; i++)
+          for (int j = 0; j < 2; j++) {
+            Hp[i][j] = H[i][j] + eps * dH[i][j];
+            Hm[i][j] = H[i][j] - eps * dH[i][j];
+          }
+        FsiAleResidual(&pars[k], 1.7, (const PetscReal(*)[2])Hp, f1p);
+        FsiAleResidual(&pars[k], 1.7, (const PetscReal(*)[2])Hm, f1m);
+        FsiAleLinearized(&pars[k], 1.7, (const PetscReal(*)[2])H, (const PetscReal(*)[2])dH, df1);
+        double lin[4] = {df1[0][0], df1[0][1], df1[1][0], df1[1][1]}, fd[4];
+        for (int i = 0; i < 4; i++) fd[i] = (((PetscReal *)f1p)[i] - ((PetscReal *)f1m)[i]) / (2 * eps);
+        worst = PetscMax(worst, RelErr(lin, fd, 4));
+      }
+      PetscCall(PetscSNPrintf(label, sizeof label, "ALE extension, %s stiffening: linearisation (rel.)", FsiAleStiffenings[k]));
+      CHECK_LE(label, worst, 1e-6);
+    }
+  }
+
+  /* wall laws */
+  FsiSolidParams laws[3] = {
+    {.law = FSI_SOLID_PAPER, .C0 = 1.1e6, .C1 = 1.0e6, .C2 = 1.1e6, .rho = 1000, .gravity = {0, -9.81}, .pressure_penalty = 1e-9},
+    {.law = FSI_SOLID_NEOHOOKEAN, .mu = 2e5, .rho = 1000},
+    {.law = FSI_SOLID_SVK, .E = 1.4e6, .nu = 0.4, .rho = 1000},
+  };
+  for (int k = 0; k < 3; k++) {
+    const FsiSolidParams *par = &laws[k];
+    double                worst_stress = 0, worst_lin = 0;
+    for (int t = 0; t < NSTATES; t++) {
+      FsiSolidPoint pt, d;
+      RandomGrad(&s, 0.25, pt.grad_xi);
+      pt.p = FsiSolidRestPressure(par) + 1e5 * TestRandom(&s);
+      RandomGrad(&s, 1.0, d.grad_xi);
+      d.p = 1e5 * TestRandom(&s);
+      PetscReal f0[2], f1[2][2], fq, df1[2][2], dfq;
+      FsiSolidResidual(par, &pt, f0, f1, &fq);
+      /* stress = d(W + p (J - 1))/dF, entry by entry */
+      double P[4], Pfd[4];
+      for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+          FsiSolidPoint pp = pt, pm = pt;
+          const double  h  = 1e-6;
+          pp.grad_xi[i][j] += h;
+          pm.grad_xi[i][j] -= h;
+          Pfd[2 * i + j] = (FsiSolidEnergy(par, &pp) - FsiSolidEnergy(par, &pm)) / (2 * h);
+          P[2 * i + j]   = f1[i][j];
+        }
+      worst_stress = PetscMax(worst_stress, RelErr(P, Pfd, 4));
+      /* linearisation */
+      FsiSolidLinearized(par, &pt, &d, df1, &dfq);
+      FsiSolidPoint pp = pt, pm = pt;
+      const double  eps = 1e-7;
+      for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+          pp.grad_xi[i][j] += eps * d.grad_xi[i][j];
+          pm.grad_xi[i][j] -= eps * d.grad_xi[i][j];
+        }
+      pp.p += eps * d.p;
+      pm.p -= eps * d.p;
+      PetscReal f1p[2][2], f1m[2][2], fqp, fqm;
+      FsiSolidResidual(par, &pp, f0, f1p, &fqp);
+      FsiSolidResidual(par, &pm, f0, f1m, &fqm);
+      double lin[5] = {df1[0][0], df1[0][1], df1[1][0], df1[1][1], dfq * 1e6}, fd[5];
+      for (int i = 0; i < 4; i++) fd[i] = (((PetscReal *)f1p)[i] - ((PetscReal *)f1m)[i]) / (2 * eps);
+      fd[4] = (fqp - fqm) / (2 * eps) * 1e6; /* constraint row, scaled like the stress rows */
+      worst_lin = PetscMax(worst_lin, RelErr(lin, fd, FsiSolidIncompressible(par) ? 5 : 4));
+    }
+    PetscCall(PetscSNPrintf(label, sizeof label, "wall law %s: P_inc = d(W + p (J-1))/dF (rel.)", FsiSolidLaws[k]));
+    CHECK_LE(label, worst_stress, 1e-6);
+    PetscCall(PetscSNPrintf(label, sizeof label, "wall law %s: linearisation (rel.)", FsiSolidLaws[k]));
+    CHECK_LE(label, worst_lin, 1e-6);
+    /* rest state: zero displacement and the rest pressure give zero stress and constraint */
+    FsiSolidPoint rest = {{{0, 0}, {0, 0}}, FsiSolidRestPressure(par)};
+    PetscReal     f0[2], f1[2][2], fq;
+    FsiSolidResidual(par, &rest, f0, f1, &fq);
+    PetscCall(PetscSNPrintf(label, sizeof label, "wall law %s: stress-free at rest (Pa)", FsiSolidLaws[k]));
+    CHECK_LE(label, PetscAbsReal(f1[0][0]) + PetscAbsReal(f1[0][1]) + PetscAbsReal(f1[1][0]) + PetscAbsReal(f1[1][1]) + PetscAbsReal(fq), 0.0);
+  }
+  PetscCall(PetscSNPrintf(label, sizeof label, "paper law: rest pressure 4 C2 - 2 C1 = 2.4e6 Pa"));
+  CHECK_LE(label, PetscAbsReal(FsiSolidRestPressure(&laws[0]) - 2.4e6), 0.0);
+  PetscCall(PetscFinalize());
+  return TEST_RESULT();
+}
