@@ -18,3 +18,4 @@ test('jacobian_fd', test_jacobian, args : ['-data_dir', meson.current_source_dir
 
 test('paper_rigid', python, args : [files('test_paper_rigid.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
 test('cli', python, args : [files('test_cli.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)
+test('mpi_rigid', python, args : [files('test_mpi.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe, is_parallel : false)

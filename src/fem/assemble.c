@@ -417,6 +417,7 @@ static PetscErrorCode GetLocalArrays(FsiProblem prob, Vec U, LocalArrays *la)
   PetscCall(VecGetArrayRead(prob->U_loc, &la->u));
   PetscCall(VecGetArrayRead(prob->U_old_loc, &la->u_old));
   la->geo = la->w = la->conv = NULL;
+  la->full = PETSC_FALSE;
   if (prob->geometry_loc) PetscCall(VecGetArrayRead(prob->geometry_loc, &la->geo));
   if (prob->mesh_velocity_loc) PetscCall(VecGetArrayRead(prob->mesh_velocity_loc, &la->w));
   if (prob->convection_loc) PetscCall(VecGetArrayRead(prob->convection_loc, &la->conv));

@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""The same run on 1 and 2 MPI ranks (METIS node partition, MPIAIJ, parallel MUMPS) gives
+the same series: Newton iterations equal, probe values and forces to 1e-8 relative.
+usage: test_mpi.py STENOFSI CASE_DIR WORK_DIR [case.opts] [extra options...]"""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+
+exe, case_dir, work = sys.argv[1], sys.argv[2], sys.argv[3]
+case = sys.argv[4] if len(sys.argv) > 4 else 'paper_rigid.opts'
+extra = sys.argv[5:] if len(sys.argv) > 5 else ['-t_final', '0.03']
+mpiexec = shutil.which('mpiexec')
+if not mpiexec:
+    print('skip: no mpiexec')
+    sys.exit(77)
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
+series = {}
+for n in (1, 2):
+    out = os.path.join(work, 'mpi_%s_%d' % (case.split('.')[0], n))
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [mpiexec, '-n', str(n), exe, os.path.join(case_dir, case), '-output_dir', out, '-output_every', '0', '-quiet'] + extra
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        print('FAIL %d ranks: exit %d: %s' % (n, r.returncode, r.stderr.strip()[-400:]))
+        sys.exit(1)
+    series[n] = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
+    shutil.rmtree(out, ignore_errors=True)
+failures = 0
+worst = 0.0
+for a, b in zip(series[1], series[2]):
+    if a['newton_iterations'] != b['newton_iterations']:
+        failures += 1
+        print('FAIL step %s: Newton iterations %s (1 rank) vs %s (2 ranks)' % (a['step'], a['newton_iterations'], b['newton_iterations']))
+    for k in a:
+        if k.endswith(('_speed', '_pressure', '_viscosity', '_fx', '_fy', '_ux', '_uy', 'flux', 'max_speed', 'max_displacement')) and a[k]:
+            x, y = float(a[k]), float(b[k])
+            scale = max(abs(x), 1e-30)
+            worst = max(worst, abs(x - y) / scale if abs(x) > 1e-12 else abs(x - y))
+ok = worst <= 1e-8 and len(series[1]) == len(series[2])
+print('%-4s %d steps: largest relative difference between 1 and 2 ranks %.3e <= 1e-8' % ('ok' if ok else 'FAIL', len(series[1]) - 1, worst))
+sys.exit(0 if ok and not failures else 1)
