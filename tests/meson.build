@@ -19,3 +19,10 @@ test('jacobian_fd', test_jacobian, args : ['-data_dir', meson.current_source_dir
 test('paper_rigid', python, args : [files('test_paper_rigid.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
 test('cli', python, args : [files('test_cli.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)
 test('mpi_rigid', python, args : [files('test_mpi.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe, is_parallel : false)
+
+test_wall = executable('test_wall', 'test_wall.c', dependencies : stenofsi_dep)
+test('wall', test_wall, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
+
+test_newton_fsi = executable('test_newton_fsi', 'test_newton_fsi.c', dependencies : stenofsi_dep)
+test('newton_fsi', test_newton_fsi, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
+test('turek_hron_fsi1', python, args : [files('test_turek_hron.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)

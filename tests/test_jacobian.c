@@ -3,17 +3,20 @@
  * with a nonzero mesh displacement; and a Taylor test of the whole residual
  * (||F(U + e d) - F(U) - e J d|| must fall like e^2).
  *
- * Configurations: the stenosis lumen alone with the mesh displacement as an unknown
- * (fluid Jacobian with its ALE shape derivatives, Carreau law), transient and steady. */
+ * Configurations: the stenosis lumen alone with the mesh displacement as an unknown (the
+ * fluid Jacobian with its ALE shape derivatives, Carreau law), transient and steady; the
+ * full monolithic FSI residual of the paper case (fluid, ALE, paper wall law with p_hs,
+ * interface coupling), and with the neo-Hookean and St. Venant-Kirchhoff walls. */
 #include "fixtures.h"
 
 typedef struct {
-  const char *name;
-  const char *mesh;
-  PetscReal   size_factor;
-  PetscInt    regions;
-  PetscBool   steady;
+  const char      *name;
+  const char      *mesh;
+  PetscReal        size_factor;
+  PetscInt         regions;
+  PetscBool        steady;
   FsiViscosityKind visc;
+  FsiSolidLaw      law;
 } Config;
 
 static PetscErrorCode RandomState(FsiProblem prob, unsigned long *seed, Vec U)
@@ -30,7 +33,6 @@ static PetscErrorCode RandomState(FsiProblem prob, unsigned long *seed, Vec U)
         /* keep every cell valid: mesh displacements of a few percent of the smallest cell */
         PetscReal amp = f == FSI_FIELD_XI ? 0.03 * mesh->hmin : prob->scale[f];
         PetscReal val = amp * TestRandom(seed);
-        if (f == FSI_FIELD_PHS) val += FsiSolidRestPressure(&prob->solid[0]);
         if (d + c >= L->rstart && d + c < L->rend) PetscCall(VecSetValue(U, d + c, val, INSERT_VALUES));
       }
     }
@@ -53,6 +55,9 @@ static PetscErrorCode CheckConfig(const Config *cfg)
   prob->visc.kind                        = cfg->visc;
   prob->steady                           = cfg->steady;
   prob->layout_options.force_mesh_motion = PETSC_TRUE;
+  for (PetscInt r = 0; r < mesh->nregions; r++) prob->solid[r].law = cfg->law;
+  /* a softer wall than the paper's, so that wall and fluid rows are of comparable size */
+  for (PetscInt r = 0; r < mesh->nregions; r++) prob->solid[r].mu = 1e4;
   PetscCall(FsiProblemSetUp(prob));
   prob->scale[FSI_FIELD_V] = 0.05;
   prob->scale[FSI_FIELD_P] = 5;
@@ -152,8 +157,12 @@ int main(int argc, char **argv)
   const char *geo = "../meshes/stenosis2d.geo"; /* relative to tests/ */
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   const Config configs[] = {
-    {"fluid+ALE, transient, Carreau", geo, 4.0, 1, PETSC_FALSE, FSI_VISCOSITY_CARREAU},
-    {"fluid+ALE, steady, Carreau", geo, 4.0, 1, PETSC_TRUE, FSI_VISCOSITY_CARREAU},
+    {"fluid+ALE, transient, Carreau", geo, 4.0, 1, PETSC_FALSE, FSI_VISCOSITY_CARREAU, FSI_SOLID_PAPER},
+    {"fluid+ALE, steady, Carreau", geo, 4.0, 1, PETSC_TRUE, FSI_VISCOSITY_CARREAU, FSI_SOLID_PAPER},
+    {"FSI, transient, Carreau, paper wall", geo, 4.0, 0, PETSC_FALSE, FSI_VISCOSITY_CARREAU, FSI_SOLID_PAPER},
+    {"FSI, steady, Carreau, paper wall", geo, 4.0, 0, PETSC_TRUE, FSI_VISCOSITY_CARREAU, FSI_SOLID_PAPER},
+    {"FSI, transient, Newtonian, neo-Hookean wall", geo, 4.0, 0, PETSC_FALSE, FSI_VISCOSITY_NEWTONIAN, FSI_SOLID_NEOHOOKEAN},
+    {"FSI, transient, Carreau, SVK wall", geo, 4.0, 0, PETSC_FALSE, FSI_VISCOSITY_CARREAU, FSI_SOLID_SVK},
   };
   for (size_t k = 0; k < sizeof configs / sizeof configs[0]; k++) PetscCall(CheckConfig(&configs[k]));
   PetscCall(PetscFinalize());

@@ -184,7 +184,7 @@ int main(int argc, char **argv)
     for (int t = 0; t < NSTATES; t++) {
       FsiSolidPoint pt, d;
       RandomGrad(&s, 0.25, pt.grad_xi);
-      pt.p = FsiSolidRestPressure(par) + 1e5 * TestRandom(&s);
+      pt.p = 1e5 * TestRandom(&s); /* p_hs - p_rest */
       RandomGrad(&s, 1.0, d.grad_xi);
       d.p = 1e5 * TestRandom(&s);
       PetscReal f0[2], f1[2][2], fq, df1[2][2], dfq;
@@ -225,7 +225,7 @@ int main(int argc, char **argv)
     PetscCall(PetscSNPrintf(label, sizeof label, "wall law %s: linearisation (rel.)", FsiSolidLaws[k]));
     CHECK_LE(label, worst_lin, 1e-6);
     /* rest state: zero displacement and the rest pressure give zero stress and constraint */
-    FsiSolidPoint rest = {{{0, 0}, {0, 0}}, FsiSolidRestPressure(par)};
+    FsiSolidPoint rest = {{{0, 0}, {0, 0}}, 0.0};
     PetscReal     f0[2], f1[2][2], fq;
     FsiSolidResidual(par, &rest, f0, f1, &fq);
     PetscCall(PetscSNPrintf(label, sizeof label, "wall law %s: stress-free at rest (Pa)", FsiSolidLaws[k]));

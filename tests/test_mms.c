@@ -95,7 +95,7 @@ static PetscErrorCode SolveAndMeasure(Exact *ex, PetscInt n, PetscReal err[3], P
   prob->layout_options.dirichlet[0] = "dirichlet";
   prob->layout_options.ntraction    = 1;
   prob->layout_options.traction[0]  = "traction";
-  prob->velocity_bc[1]              = VelocityBC;
+  prob->dirichlet_bc[1]              = VelocityBC;
   prob->traction[0]                 = Traction;
   prob->traction_ctx[0]             = ex;
   prob->body_force                  = BodyForce;

@@ -42,14 +42,14 @@ typedef struct {
 #define FSI_ROLE_WALL       (1 << 2)
 #define FSI_ROLE_INTERFACE  (1 << 3)
 #define FSI_ROLE_WALL_FIXED (1 << 4)
-#define FSI_ROLE_DIRICHLET  (1 << 5) /* extra prescribed-velocity boundary (verification) */
+#define FSI_ROLE_DIRICHLET  (1 << 5) /* extra prescribed velocity (fluid nodes) or displacement (solid nodes) boundary (verification) */
 #define FSI_ROLE_TRACTION   (1 << 6) /* extra prescribed-traction boundary (verification) */
 
 #define FSI_MAX_EXTRA_BC 8
 typedef struct {
   PetscBool   force_mesh_motion;           /* xi unknown even without a solid (verification) */
   PetscBool  *region_incompressible;       /* [nregions] solid region carries p_hs */
-  PetscInt    ndirichlet;                  /* extra velocity Dirichlet boundaries: bc index 1.. */
+  PetscInt    ndirichlet;                  /* extra Dirichlet boundaries: bc index 1.. */
   const char *dirichlet[FSI_MAX_EXTRA_BC];
   PetscInt    ntraction;                   /* extra traction (Neumann) boundaries */
   const char *traction[FSI_MAX_EXTRA_BC];

@@ -21,6 +21,8 @@ typedef struct {
   PetscBool converged;
   PetscBool initial_inadmissible; /* the initial guess itself was inadmissible */
   char      reason[256];
+  PetscInt  nhistory;              /* scaled max norms of every residual evaluation, in order */
+  PetscReal history[64];
 } FsiNewtonResult;
 
 typedef struct _n_FsiNewton *FsiNewton;

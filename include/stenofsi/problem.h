@@ -33,7 +33,9 @@ typedef struct {
   PetscReal   origin[2], tangent[2], length, direction[2];
 } FsiInlet;
 
-typedef PetscErrorCode (*FsiVelocityFn)(void *ctx, const PetscReal X[2], PetscReal t, PetscReal v[2]);
+/* prescribed vector at reference point X and time t: the velocity on fluid nodes (m/s), the
+ * displacement on solid nodes (m) */
+typedef PetscErrorCode (*FsiDirichletFn)(void *ctx, const PetscReal X[2], PetscReal t, PetscReal v[2]);
 /* body force per unit current volume at the current position x (N/m^3) */
 typedef PetscErrorCode (*FsiForceFn)(void *ctx, const PetscReal x[2], PetscReal t, PetscReal f[2]);
 /* traction on a boundary, per unit reference length, at X with outward reference normal n (N/m^2) */
@@ -73,9 +75,10 @@ struct _n_FsiProblem {
   FsiAleParams       ale;
   FsiInlet           inlet;
 
-  /* verification hooks (tests): extra Dirichlet velocities (bc index 1..), body force, tractions */
-  FsiVelocityFn velocity_bc[FSI_MAX_EXTRA_BC + 1];
-  void         *velocity_ctx[FSI_MAX_EXTRA_BC + 1];
+  /* verification hooks (tests): extra Dirichlet boundaries (bc index 1..; velocity on fluid
+   * nodes, displacement on solid nodes), body force, tractions */
+  FsiDirichletFn dirichlet_bc[FSI_MAX_EXTRA_BC + 1];
+  void         *dirichlet_ctx[FSI_MAX_EXTRA_BC + 1];
   FsiForceFn    body_force;
   void         *body_force_ctx;
   FsiTractionFn traction[FSI_MAX_EXTRA_BC];
@@ -111,7 +114,7 @@ PetscErrorCode FsiProblemSetFromOptions(FsiProblem prob);
 PetscErrorCode FsiProblemSetUp(FsiProblem prob);
 PetscErrorCode FsiProblemDestroy(FsiProblem *prob);
 
-/* Initial state: at rest, p_hs at the rest (stress-free) value. */
+/* Initial state: at rest, p_hs at the rest (stress-free) value (the unknown p_hs - p_rest = 0). */
 PetscErrorCode FsiProblemInitialState(FsiProblem prob, Vec U);
 /* Start a step from the accepted state U_old at time t_old to time t_old + dt. */
 PetscErrorCode FsiProblemSetStep(FsiProblem prob, Vec U_old, PetscReal t_new, PetscReal dt);
@@ -131,7 +134,8 @@ PetscErrorCode FsiInletVelocity(const FsiInlet *inlet, const PetscReal X[2], Pet
 PetscErrorCode FsiProblemBoundaryForces(FsiProblem prob, Vec U, PetscInt nb, const PetscInt *boundaries, PetscReal (*force)[2]);
 
 /* Post-processing on full arrays (a state gathered in global numbering): the fluid
- * kernel's point state in a fluid cell, and the displacement and wall pressure in any cell. */
+ * kernel's point state in a fluid cell, and the displacement and wall pressure p_hs (the
+ * rest value added back) in any cell. */
 PetscErrorCode FsiProblemFluidPointAt(FsiProblem prob, const PetscScalar *u, const PetscScalar *u_old, PetscInt cell, const PetscReal xi[2], FsiFluidPoint *pt, FsiFluidState *st, PetscBool *ok);
 PetscErrorCode FsiProblemDisplacementAt(FsiProblem prob, const PetscScalar *u, PetscInt cell, const PetscReal xi[2], PetscReal xi_val[2], PetscReal grad_xi[2][2], PetscReal *p_hs);
 

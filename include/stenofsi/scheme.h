@@ -13,6 +13,8 @@ typedef struct {
   PetscReal interface_residual;             /* partitioned: relative interface displacement change */
   PetscBool converged;
   char      reason[256];
+  PetscInt  nhistory; /* scaled residual of each Newton residual evaluation */
+  PetscReal history[64];
 } FsiStepStats;
 
 typedef struct _n_FsiScheme *FsiScheme;

@@ -9,9 +9,11 @@
  *   neohookean:  W = mu/2 (I1 - 2),                     P_inc = mu F + p_hs cof F
  *   svk:         W = lambda/2 (tr E)^2 + mu E:E,        P = F S, S = lambda tr(E) I + 2 mu E, E = (C - I)/2
  * The rest (stress-free) pressure makes P_inc(I, p_rest) = 0: p_rest = 4 C2 - 2 C1 (paper),
- * -mu (neohookean).  P_inc is evaluated in "excess" form, as
- *   P_inc = 2 C1 (F - cof F) + 4 C2 (J - 1)(J^2 + J - 1) cof F + (p_hs - p_rest) cof F,
- * which is the same tensor without the cancellation of the large rest terms. */
+ * -mu (neohookean).  The unknown is the deviation q = p_hs - p_rest (zero at rest), and
+ * P_inc is evaluated in "excess" form,
+ *   P_inc = 2 C1 (F - cof F) + 4 C2 (J - 1)(J^2 + J - 1) cof F + q cof F,
+ * the same tensor without the cancellation of the large rest terms (2.4 MPa in the paper
+ * case, against stresses of a few Pa from nanometre displacements). */
 #ifndef STENOFSI_WALL_H
 #define STENOFSI_WALL_H
 
@@ -32,12 +34,12 @@ typedef struct {
 
 typedef struct {
   PetscReal grad_xi[2][2]; /* d xi_c / d X_d */
-  PetscReal p;             /* hydrostatic pressure p_hs (Pa), incompressible laws only */
+  PetscReal p;             /* deviation p_hs - p_rest of the hydrostatic pressure (Pa), incompressible laws only */
 } FsiSolidPoint;
 
 PetscBool FsiSolidIncompressible(const FsiSolidParams *par);
 PetscReal FsiSolidRestPressure(const FsiSolidParams *par);
-/* Stored energy W(F) + p (J - 1) (the Lagrangian whose F-derivative is P_inc). */
+/* Stored energy W(F) + p_hs (J - 1), p_hs = p_rest + p (the Lagrangian whose F-derivative is P_inc). */
 PetscReal FsiSolidEnergy(const FsiSolidParams *par, const FsiSolidPoint *pt);
 /* Returns PETSC_FALSE if J <= 0. */
 PetscBool FsiSolidResidual(const FsiSolidParams *par, const FsiSolidPoint *pt, PetscReal f0[2], PetscReal f1[2][2], PetscReal *fq);

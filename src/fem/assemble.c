@@ -500,7 +500,7 @@ static PetscErrorCode StrongResidual(FsiProblem prob, Vec U, Vec F)
       break;
     case FSI_STRONG_DIRICHLET: {
       PetscReal g[2];
-      PetscCall(prob->velocity_bc[s->bc](prob->velocity_ctx[s->bc], &prob->mesh->x[2 * s->node], prob->t, g));
+      PetscCall(prob->dirichlet_bc[s->bc](prob->dirichlet_ctx[s->bc], &prob->mesh->x[2 * s->node], prob->t, g));
       target = g[s->comp];
     } break;
     case FSI_STRONG_KINEMATIC:
@@ -765,5 +765,6 @@ PetscErrorCode FsiProblemDisplacementAt(FsiProblem prob, const PetscScalar *u, P
   InterpolateVector(&pb, cd.xi, xi_val, grad_xi);
   *p_hs = 0;
   for (PetscInt i = 0; i < 3 && cd.has_phs; i++) *p_hs += pb.N1[i] * cd.phs[i];
+  if (cd.has_phs) *p_hs += FsiSolidRestPressure(&prob->solid[cd.region]);
   PetscFunctionReturn(0);
 }

@@ -143,7 +143,12 @@ static PetscErrorCode AssignRows(FsiLayout L, StrongList *strong)
 
     /* mesh displacement: fixed on wall_fixed (solid nodes) and on every fluid boundary
      * other than the interface (fluid-only nodes) */
-    if (dxi >= 0) {
+    if (dxi >= 0 && solid && (role & FSI_ROLE_DIRICHLET) && !(role & FSI_ROLE_WALL_FIXED)) {
+      /* a prescribed wall displacement (verification): resolved below like velocity rows */
+      xi_fixed = PETSC_TRUE;
+      if (owned)
+        for (PetscInt c = 0; c < 2; c++) PetscCall(StrongPush(strong, (FsiStrongRow){dxi + c, FSI_STRONG_DIRICHLET, n, c, -1, -2}));
+    } else if (dxi >= 0) {
       if (solid) xi_fixed = (PetscBool)((role & FSI_ROLE_WALL_FIXED) != 0);
       else xi_fixed = (PetscBool)((role & (FSI_ROLE_INLET | FSI_ROLE_OUTLET | FSI_ROLE_WALL | FSI_ROLE_INTERFACE | FSI_ROLE_DIRICHLET | FSI_ROLE_TRACTION)) != 0);
       if (xi_fixed) {

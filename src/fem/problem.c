@@ -211,9 +211,9 @@ PetscErrorCode FsiProblemSetUp(FsiProblem prob)
     prob->ale_cell_factor[c] = FsiAleCellFactor(&prob->ale, h, mesh->hmax);
   }
   PetscCall(SetUpInlet(prob));
-  prob->velocity_bc[0]  = InletVelocityBC;
-  prob->velocity_ctx[0] = &prob->inlet;
-  for (PetscInt k = 0; k < prob->layout_options.ndirichlet; k++) PetscCheck(prob->velocity_bc[k + 1], prob->comm, PETSC_ERR_ARG_WRONGSTATE, "no velocity function for boundary %s", prob->layout_options.dirichlet[k]);
+  prob->dirichlet_bc[0]  = InletVelocityBC;
+  prob->dirichlet_ctx[0] = &prob->inlet;
+  for (PetscInt k = 0; k < prob->layout_options.ndirichlet; k++) PetscCheck(prob->dirichlet_bc[k + 1], prob->comm, PETSC_ERR_ARG_WRONGSTATE, "no Dirichlet function for boundary %s", prob->layout_options.dirichlet[k]);
   for (PetscInt k = 0; k < prob->layout_options.ntraction; k++) PetscCheck(prob->traction[k], prob->comm, PETSC_ERR_ARG_WRONGSTATE, "no traction function for boundary %s", prob->layout_options.traction[k]);
   DefaultScales(prob);
   prob->setup = PETSC_TRUE;
@@ -248,23 +248,9 @@ PetscErrorCode FsiProblemDestroy(FsiProblem *prob)
 
 PetscErrorCode FsiProblemInitialState(FsiProblem prob, Vec U)
 {
-  const FsiLayout L = prob->layout;
-  const FsiMesh   mesh = prob->mesh;
-
   PetscFunctionBeginUser;
+  /* at rest; the wall pressure unknown is p_hs - p_rest, zero in the stress-free state */
   PetscCall(VecZeroEntries(U));
-  if (!L->active[FSI_FIELD_PHS]) PetscFunctionReturn(0);
-  /* the rest (stress-free) hydrostatic pressure of each incompressible region */
-  for (PetscInt c = 0; c < mesh->ncells; c++) {
-    PetscInt r = mesh->cell_region[c];
-    if (!prob->region_incompressible[r]) continue;
-    for (PetscInt a = 0; a < 3; a++) {
-      PetscInt d = L->dof[FSI_FIELD_PHS][mesh->cells[6 * c + a]];
-      if (d >= L->rstart && d < L->rend) PetscCall(VecSetValue(U, d, FsiSolidRestPressure(&prob->solid[r]), INSERT_VALUES));
-    }
-  }
-  PetscCall(VecAssemblyBegin(U));
-  PetscCall(VecAssemblyEnd(U));
   PetscFunctionReturn(0);
 }
 

@@ -8,6 +8,8 @@
 #include <stenofsi/wall.h>
 #include <stenofsi/tensor2.h>
 
+#include <stdlib.h>
+
 const char *const FsiSolidLaws[] = {"paper", "neohookean", "svk", "FsiSolidLaw", "FSI_SOLID_", NULL};
 
 PetscBool FsiSolidIncompressible(const FsiSolidParams *par)
@@ -65,7 +67,7 @@ PetscReal FsiSolidEnergy(const FsiSolidParams *par, const FsiSolidPoint *pt)
   EffectiveConstants(par, &C1, &C2);
   const PetscReal I1 = T2Ddot(F, F), I2 = J * J;
   const PetscReal C0 = par->law == FSI_SOLID_PAPER ? par->C0 : 0;
-  return C0 + C1 * (I1 - 2) + C2 * (I2 - 2) * (I2 - 2) + pt->p * Jm1;
+  return C0 + C1 * (I1 - 2) + C2 * (I2 - 2) * (I2 - 2) + (FsiSolidRestPressure(par) + pt->p) * Jm1;
 }
 
 PetscBool FsiSolidResidual(const FsiSolidParams *par, const FsiSolidPoint *pt, PetscReal f0[2], PetscReal f1[2][2], PetscReal *fq)
@@ -91,7 +93,7 @@ PetscBool FsiSolidResidual(const FsiSolidParams *par, const FsiSolidPoint *pt, P
   }
   PetscReal C1, C2;
   EffectiveConstants(par, &C1, &C2);
-  const PetscReal dp = pt->p - FsiSolidRestPressure(par);
+  const PetscReal dp = pt->p; /* p_hs - p_rest */
   const PetscReal g  = 4 * C2 * Jm1 * (J * J + J - 1) + dp;
   for (int i = 0; i < 2; i++)
     for (int j = 0; j < 2; j++) f1[i][j] = 2 * C1 * (pt->grad_xi[i][j] - cofH[i][j]) + g * cofF[i][j];
@@ -128,7 +130,7 @@ void FsiSolidLinearized(const FsiSolidParams *par, const FsiSolidPoint *pt, cons
   }
   PetscReal C1, C2;
   EffectiveConstants(par, &C1, &C2);
-  const PetscReal dp  = pt->p - FsiSolidRestPressure(par);
+  const PetscReal dp  = pt->p; /* p_hs - p_rest */
   const PetscReal dJ  = T2Ddot(cofF, d->grad_xi);
   const PetscReal g   = 4 * C2 * Jm1 * (J * J + J - 1) + dp;
   const PetscReal dg  = 4 * C2 * (3 * J * J - 2) * dJ + d->p;
@@ -141,8 +143,9 @@ void FsiSolidLinearized(const FsiSolidParams *par, const FsiSolidPoint *pt, cons
  * -<region>_solid_* overrides. */
 PetscErrorCode FsiSolidSetFromOptions(const char *prefix, FsiSolidParams *par)
 {
-  PetscInt law = (PetscInt)par->law, ng = 2;
-  char     title[128];
+  PetscInt  law = (PetscInt)par->law;
+  char      title[128], gravity[128] = "";
+  PetscBool gset;
 
   PetscFunctionBeginUser;
   PetscCall(PetscSNPrintf(title, sizeof title, "Wall material%s%s", prefix && prefix[0] ? " of region " : "", prefix ? prefix : ""));
@@ -156,10 +159,21 @@ PetscErrorCode FsiSolidSetFromOptions(const char *prefix, FsiSolidParams *par)
   PetscCall(PetscOptionsReal("-solid_E", "St. Venant-Kirchhoff Young's modulus [Pa]", NULL, par->E, &par->E, NULL));
   PetscCall(PetscOptionsReal("-solid_nu", "St. Venant-Kirchhoff Poisson ratio [-]", NULL, par->nu, &par->nu, NULL));
   PetscCall(PetscOptionsReal("-solid_rho", "wall density [kg/m^3]", NULL, par->rho, &par->rho, NULL));
-  PetscCall(PetscOptionsRealArray("-solid_gravity", "body acceleration gx:gy acting on the wall, rho_s g per unit reference volume [m/s^2]", NULL, par->gravity, &ng, NULL));
+  PetscCall(PetscOptionsString("-solid_gravity", "body acceleration gx:gy acting on the wall, rho_s g per unit reference volume [m/s^2]", NULL, gravity, gravity, sizeof gravity, &gset));
   PetscCall(PetscOptionsReal("-solid_pressure_penalty", "small penalty eps on the hydrostatic pressure, int eps (p_hs - p_rest) r [1/Pa]; 0 = off", NULL, par->pressure_penalty, &par->pressure_penalty, NULL));
   PetscOptionsEnd();
-  PetscCheck(ng == 2 || ng == 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-solid_gravity needs two components gx:gy (got %" PetscInt_FMT ")", ng);
+  if (gset) {
+    char  *end1, *end2;
+    double gx = strtod(gravity, &end1), gy = 0;
+    PetscBool ok = (PetscBool)(end1 != gravity && (*end1 == ':' || *end1 == ','));
+    if (ok) {
+      gy = strtod(end1 + 1, &end2);
+      ok = (PetscBool)(end2 != end1 + 1 && *end2 == 0);
+    }
+    PetscCheck(ok, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-solid_gravity needs two components gx:gy in m/s^2 (got \"%s\")", gravity);
+    par->gravity[0] = gx;
+    par->gravity[1] = gy;
+  }
   PetscCall(FsiSolidCheck(par));
   PetscFunctionReturn(0);
 }

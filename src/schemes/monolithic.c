@@ -87,6 +87,8 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U_old, Vec U, PetscReal t_
   st->residual          = res.fnorm;
   st->tolerance         = res.tolerance;
   st->converged         = res.converged;
+  st->nhistory          = res.nhistory;
+  PetscCall(PetscArraycpy(st->history, res.history, res.nhistory));
   PetscCall(PetscStrncpy(st->reason, res.reason, sizeof st->reason));
   PetscFunctionReturn(0);
 }

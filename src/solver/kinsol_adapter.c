@@ -32,9 +32,11 @@ struct _n_FsiNewton {
   PetscReal       rtol, atol, scsteptol;
   PetscInt        max_it, max_setup_calls;
   PetscBool       monitor, reuse_factorization;
+  PetscInt        strategy; /* KIN_LINESEARCH or KIN_NONE */
   PetscInt        factorizations;
   PetscErrorCode  callback_error;
   char            last_message[256];
+  FsiNewtonResult *result; /* of the solve in progress: the residual history goes there */
 };
 
 /* ---------- SUNMatrix around a Mat (not owned) ---------- */
@@ -162,6 +164,11 @@ static int ResidualCallback(N_Vector u, N_Vector f, void *user)
     if (VecSet(F, 1e300)) return -1;
     return 1;
   }
+  if (nt->result && nt->result->nhistory < 64) {
+    PetscReal nrm;
+    if (VecPointwiseMult(nt->F_work, F, nt->fscale) || VecNorm(nt->F_work, NORM_INFINITY, &nrm)) return -1;
+    nt->result->history[nt->result->nhistory++] = nrm;
+  }
   return 0;
 }
 
@@ -218,6 +225,7 @@ PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidual
   nt->scsteptol       = 1e-14;
   nt->max_it          = 20;
   nt->max_setup_calls = 1;
+  nt->strategy        = KIN_LINESEARCH;
   PetscCheck(SUNContext_Create((void *)&nt->comm, &nt->sunctx) == 0, comm, PETSC_ERR_LIB, "SUNContext_Create failed");
   PetscCall(VecDuplicate(u_template, &nt->u_work));
   PetscCall(VecDuplicate(u_template, &nt->F_work));
@@ -280,6 +288,12 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
   PetscCall(PetscOptionsInt("-max_setup_calls", "Newton iterations between Jacobian rebuilds (1 = exact Newton) [-]", NULL, nt->max_setup_calls, &nt->max_setup_calls, NULL));
   PetscCall(PetscOptionsBool("-reuse_factorization", "start each solve with the previous solve's factored Jacobian [-]", NULL, nt->reuse_factorization, &nt->reuse_factorization, NULL));
   PetscCall(PetscOptionsBool("-monitor", "print KINSOL's iteration history [-]", NULL, nt->monitor, &nt->monitor, NULL));
+  {
+    static const char *const globalizations[] = {"backtrack", "none", "Globalization", "", NULL};
+    PetscInt                 g                = nt->strategy == KIN_NONE ? 1 : 0;
+    PetscCall(PetscOptionsEList("-linesearch", "globalisation: backtrack (KINSOL line search on the scaled residual norm) or none (full Newton steps, halved only at an inadmissible state)", NULL, globalizations, 2, globalizations[g], &g, NULL));
+    nt->strategy = g == 1 ? KIN_NONE : KIN_LINESEARCH;
+  }
   PetscOptionsEnd();
   PetscCheck(nt->rtol > 0 && nt->rtol < 1 && nt->atol >= 0, nt->comm, PETSC_ERR_USER_INPUT, "Newton tolerances must satisfy 0 < rtol < 1, atol >= 0");
   PetscCheck(nt->max_it >= 1 && nt->max_setup_calls >= 1, nt->comm, PETSC_ERR_USER_INPUT, "Newton iteration limits must be positive");
@@ -339,7 +353,9 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   KinCall(KINSetFuncNormTol(nt->kmem, res->tolerance));
   KinCall(KINSetNoInitSetup(nt->kmem, nt->reuse_factorization && nt->factorizations > 0 ? SUNTRUE : SUNFALSE));
   PetscInt before = nt->factorizations;
-  int      flag   = KINSol(nt->kmem, nt->nu, KIN_LINESEARCH, nt->nuscale, nt->nfscale);
+  nt->result      = res;
+  int      flag   = KINSol(nt->kmem, nt->nu, (int)nt->strategy, nt->nuscale, nt->nfscale);
+  nt->result      = NULL;
   PetscCheck(!nt->callback_error, nt->comm, PETSC_ERR_LIB, "error inside a Newton callback (PETSc error %d)", (int)nt->callback_error);
   KINGetNumNonlinSolvIters(nt->kmem, &nni);
   KINGetNumFuncEvals(nt->kmem, &nfe);

@@ -1,0 +1,34 @@
+#!/usr/bin/env python3
+"""Turek-Hron FSI1 (cases/turek_hron_fsi1.opts, steady, monolithic) on the coarse mesh:
+the flag-tip displacement and the drag and lift on cylinder plus flag against Turek & Hron
+(2006): uy and drag within 1%, lift within 5% (the issue's targets), ux within 2%.
+usage: test_turek_hron.py STENOFSI SOURCE_DIR WORK_DIR"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
+out = os.path.join(work, 'turek_hron_test')
+shutil.rmtree(out, ignore_errors=True)
+r = subprocess.run([exe, os.path.join(src, 'cases', 'turek_hron_fsi1.opts'), '-mesh', os.path.join(src, 'meshes', 'turek_hron.geo'), '-output_dir', out, '-quiet'], capture_output=True, text=True)
+if r.returncode != 0:
+    print('FAIL stenofsi exited with %d: %s' % (r.returncode, r.stderr.strip()[-300:]))
+    sys.exit(1)
+s = json.load(open(os.path.join(out, 'summary.json')))
+F = s['forces']
+val = {'ux': s['probes']['A']['ux'], 'uy': s['probes']['A']['uy'], 'drag': sum(F[b]['fx'] for b in F), 'lift': sum(F[b]['fy'] for b in F)}
+ref = {'ux': 2.2700e-5, 'uy': 8.209e-4, 'drag': 14.295, 'lift': 0.7638}
+tol = {'ux': 0.02, 'uy': 0.01, 'drag': 0.01, 'lift': 0.05}
+failures = 0
+for k in ('ux', 'uy', 'drag', 'lift'):
+    err = abs(val[k] - ref[k]) / ref[k]
+    ok = err <= tol[k]
+    failures += 0 if ok else 1
+    print('%-4s FSI1 %-4s = %.5e (reference %.5e): relative error %.2e <= %.0e' % ('ok' if ok else 'FAIL', k, val[k], ref[k], err, tol[k]))
+ok = s['newton']['max'] <= 8
+print('%-4s steady Newton iterations %d <= 8' % ('ok' if ok else 'FAIL', s['newton']['max']))
+failures += 0 if ok else 1
+shutil.rmtree(out, ignore_errors=True)
+sys.exit(1 if failures else 0)
