@@ -12,11 +12,12 @@ mpi = dependency('mpi', language : 'c')
 # SUNDIALS 6.4 ships no .pc file; its libraries are found directly.
 kinsol = cc.find_library('sundials_kinsol', has_headers : ['kinsol/kinsol.h'])
 nvecpetsc = cc.find_library('sundials_nvecpetsc')
+spgmr = cc.find_library('sundials_sunlinsolspgmr', has_headers : ['sunlinsol/sunlinsol_spgmr.h'])
 metis = cc.find_library('metis', has_headers : ['metis.h'])
 gmsh = cc.find_library('gmsh', has_headers : ['gmshc.h'])
 m = cc.find_library('m', required : false)
 
-deps = [petsc, mpi, kinsol, nvecpetsc, metis, gmsh, m]
+deps = [petsc, mpi, kinsol, nvecpetsc, spgmr, metis, gmsh, m]
 
 add_project_arguments('-Wno-unused-parameter', language : 'c')
 

@@ -62,6 +62,36 @@ static void FluidPerturb(FsiFluidPoint *pt, const FsiFluidDirection *d, double e
   pt->p += eps * d->p;
 }
 
+/* The specialised velocity and pressure paths against the general linearisation. */
+static double FluidSpecialisedCheck(const FsiFluidParams *par, unsigned long *s)
+{
+  double worst = 0;
+  for (int k = 0; k < NSTATES; k++) {
+    FsiFluidPoint     pt;
+    FsiFluidState     st;
+    FsiFluidDirection d;
+    RandomFluidPoint(s, &pt);
+    FsiFluidSetup(par, &pt, &st);
+    for (int kind = 1; kind <= 2; kind++) {
+      PetscMemzero(&d, sizeof d);
+      if (kind == 1) {
+        for (int i = 0; i < 2; i++) {
+          d.v[i] = 0.1 * TestRandom(s);
+          for (int j = 0; j < 2; j++) d.grad_v[i][j] = 50 * TestRandom(s);
+        }
+      } else d.p = 5 * TestRandom(s);
+      PetscReal a0[2], a1[2][2], aq, b0[2], b1[2][2], bq;
+      d.only = FSI_FLUID_DIR_ANY;
+      FsiFluidLinearized(par, &pt, &st, &d, a0, a1, &aq);
+      d.only = kind == 1 ? FSI_FLUID_DIR_V : FSI_FLUID_DIR_P;
+      FsiFluidLinearized(par, &pt, &st, &d, b0, b1, &bq);
+      double A[7] = {a0[0], a0[1], a1[0][0], a1[0][1], a1[1][0], a1[1][1], aq}, B[7] = {b0[0], b0[1], b1[0][0], b1[0][1], b1[1][0], b1[1][1], bq};
+      worst = PetscMax(worst, RelErr(A, B, 7));
+    }
+  }
+  return worst;
+}
+
 static double FluidCheck(const FsiFluidParams *par, unsigned long *s)
 {
   double worst = 0;
@@ -70,6 +100,7 @@ static double FluidCheck(const FsiFluidParams *par, unsigned long *s)
     FsiFluidDirection d;
     FsiFluidState     st;
     RandomFluidPoint(s, &pt);
+    d.only = FSI_FLUID_DIR_ANY;
     for (int i = 0; i < 2; i++) {
       d.v[i]  = 0.1 * TestRandom(s);
       d.xi[i] = 1e-4 * TestRandom(s);
@@ -143,6 +174,8 @@ int main(int argc, char **argv)
   for (size_t k = 0; k < sizeof variants / sizeof variants[0]; k++) {
     PetscCall(PetscSNPrintf(label, sizeof label, "%s (rel.)", variants[k].name));
     CHECK_LE(label, FluidCheck(&variants[k].par, &s), 1e-6);
+    PetscCall(PetscSNPrintf(label, sizeof label, "%s: velocity/pressure paths = general", variants[k].name));
+    CHECK_LE(label, FluidSpecialisedCheck(&variants[k].par, &s), 1e-14);
   }
 
   /* ALE extension */

@@ -55,9 +55,13 @@ typedef struct {
   PetscReal accel[2]; /* (v - v^n)/dt + G c */
 } FsiFluidState;
 
-/* A direction of linearisation: perturbations of v, nabla v, p, xi, nabla xi. */
+/* A direction of linearisation: perturbations of v, nabla v, p, xi, nabla xi.  `only`
+ * says which of them can be nonzero (a trial basis function perturbs one field), so that
+ * the kernel skips the terms that vanish; FSI_FLUID_DIR_ANY for a general direction. */
+typedef enum { FSI_FLUID_DIR_ANY = 0, FSI_FLUID_DIR_V = 1, FSI_FLUID_DIR_P = 2, FSI_FLUID_DIR_XI = 3 } FsiFluidDirectionKind;
 typedef struct {
-  PetscReal v[2], grad_v[2][2], p, xi[2], grad_xi[2][2];
+  PetscReal             v[2], grad_v[2][2], p, xi[2], grad_xi[2][2];
+  FsiFluidDirectionKind only;
 } FsiFluidDirection;
 
 /* Returns PETSC_FALSE if J <= 0 (the mesh is inverted here): the state is inadmissible. */

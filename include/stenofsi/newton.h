@@ -14,9 +14,11 @@
 
 typedef PetscErrorCode (*FsiResidualFn)(void *ctx, Vec U, Vec F, PetscBool *admissible);
 typedef PetscErrorCode (*FsiJacobianFn)(void *ctx, Vec U, Mat J);
+/* a new matrix with the Jacobian's pattern (the gmres mode's preconditioner) */
+typedef PetscErrorCode (*FsiMatrixCreateFn)(void *ctx, Mat *J);
 
 typedef struct {
-  PetscInt  iterations, residual_evaluations, jacobian_evaluations, backtracks, factorizations;
+  PetscInt  iterations, residual_evaluations, jacobian_evaluations, backtracks, factorizations, linear_iterations;
   PetscReal fnorm0, fnorm, tolerance; /* scaled max norms */
   PetscBool converged;
   PetscBool initial_inadmissible; /* the initial guess itself was inadmissible */
@@ -27,7 +29,7 @@ typedef struct {
 
 typedef struct _n_FsiNewton *FsiNewton;
 
-PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, void *ctx, FsiTimers *timers, FsiNewton *newton);
+PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, FsiMatrixCreateFn create_matrix, void *ctx, FsiTimers *timers, FsiNewton *newton);
 /* prefix: "newton_" for the monolithic solve; sub-solves of the partitioned scheme use their own */
 PetscErrorCode FsiNewtonSetFromOptions(FsiNewton newton, const char *prefix);
 /* uscale: 1/typical size of each unknown; fscale: 1/typical size of each residual row. */

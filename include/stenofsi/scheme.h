@@ -8,7 +8,7 @@
 #include <stenofsi/newton.h>
 
 typedef struct {
-  PetscInt  newton_iterations, factorizations, coupling_iterations, backtracks;
+  PetscInt  newton_iterations, factorizations, coupling_iterations, backtracks, linear_iterations;
   PetscReal residual0, residual, tolerance; /* scaled max norms of the (monolithic) residual */
   PetscReal interface_residual;             /* partitioned: relative interface displacement change */
   PetscBool converged;
@@ -45,5 +45,6 @@ PetscErrorCode FsiProblemNewtonScaling(FsiProblem prob, Mat J, Vec uscale, Vec f
 /* Residual and Jacobian of the problem, as Newton callbacks (ctx = FsiProblem). */
 PetscErrorCode FsiProblemResidualCallback(void *ctx, Vec U, Vec F, PetscBool *admissible);
 PetscErrorCode FsiProblemJacobianCallback(void *ctx, Vec U, Mat J);
+PetscErrorCode FsiProblemMatrixCallback(void *ctx, Mat *J);
 
 #endif

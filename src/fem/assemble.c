@@ -255,13 +255,17 @@ static PetscErrorCode FluidCellJacobian(FsiProblem prob, const CellData *cd, Pet
         PetscCall(PetscMemzero(&d, sizeof d));
         if (s < 12) {
           PetscInt b = s / 2, c = s % 2;
+          d.only         = FSI_FLUID_DIR_V;
           d.v[c]         = pb.N2[b];
           d.grad_v[c][0] = pb.dN2x[b][0];
           d.grad_v[c][1] = pb.dN2x[b][1];
-        } else if (s < 15) d.p = pb.N1[s - 12];
-        else {
+        } else if (s < 15) {
+          d.only = FSI_FLUID_DIR_P;
+          d.p    = pb.N1[s - 12];
+        } else {
           if (!xi_trials) break;
           PetscInt b = (s - 15) / 2, c = (s - 15) % 2;
+          d.only          = FSI_FLUID_DIR_XI;
           d.xi[c]         = pb.N2[b];
           d.grad_xi[c][0] = pb.dN2x[b][0];
           d.grad_xi[c][1] = pb.dN2x[b][1];

@@ -51,11 +51,52 @@ void FsiFluidResidual(const FsiFluidParams *par, const FsiFluidPoint *pt, const 
   *fq = -st->J * (T2Trace(st->G) + par->pressure_penalty * pt->p);
 }
 
+/* A velocity perturbation: no geometry terms (dJ = 0, dF^{-1} = 0). */
+static void LinearizedVelocity(const FsiFluidParams *par, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[2], PetscReal df1[2][2], PetscReal *dfq)
+{
+  PetscReal dG[2][2], dD[2][2], dsigma[2][2], da[2], a1[2], a2[2], dc[2];
+
+  T2Mul(d->grad_v, st->Finv, dG);
+  T2Sym(dG, dD);
+  const PetscReal dmu = st->dmu * 4 * T2Ddot(st->D, dD);
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) dsigma[i][j] = 2 * dmu * st->D[i][j] + 2 * st->mu * dD[i][j];
+  for (int i = 0; i < 2; i++) dc[i] = par->convection_lagged ? 0.0 : d->v[i];
+  T2MatVec(dG, st->c, a1);
+  T2MatVec(st->G, dc, a2);
+  for (int i = 0; i < 2; i++) {
+    da[i]  = a1[i] + a2[i] + (par->steady ? 0.0 : d->v[i] / par->dt);
+    df0[i] = st->J * par->rho * da[i];
+  }
+  T2MulT(dsigma, st->Finv, df1);
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) df1[i][j] *= st->J;
+  *dfq = -st->J * T2Trace(dG);
+}
+
+/* A pressure perturbation: dsigma = -dp I. */
+static void LinearizedPressure(const FsiFluidParams *par, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[2], PetscReal df1[2][2], PetscReal *dfq)
+{
+  df0[0] = df0[1] = 0;
+  /* J (-dp I) F^{-T} */
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) df1[i][j] = -st->J * d->p * st->Finv[j][i];
+  *dfq = -par->pressure_penalty * st->J * d->p;
+}
+
 void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[2], PetscReal df1[2][2], PetscReal *dfq)
 {
   PetscReal A[2][2], dFinv[2][2], dG[2][2], dD[2][2], dsigma[2][2], dw[2], dc[2], da[2];
   PetscReal dJ;
 
+  if (d->only == FSI_FLUID_DIR_V) {
+    LinearizedVelocity(par, st, d, df0, df1, dfq);
+    return;
+  }
+  if (d->only == FSI_FLUID_DIR_P) {
+    LinearizedPressure(par, st, d, df0, df1, dfq);
+    return;
+  }
   /* geometry */
   T2Mul(st->Finv, d->grad_xi, A); /* F^{-1} dH */
   dJ = st->J * T2Trace(A);

@@ -28,7 +28,7 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
   PetscCall(FsiProblemCreateMatrix(prob, &m->J));
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->uscale));
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->fscale));
-  PetscCall(FsiNewtonCreate(prob->comm, m->uscale, m->J, FsiProblemResidualCallback, FsiProblemJacobianCallback, prob, &prob->timers, &m->newton));
+  PetscCall(FsiNewtonCreate(prob->comm, m->uscale, m->J, FsiProblemResidualCallback, FsiProblemJacobianCallback, FsiProblemMatrixCallback, prob, &prob->timers, &m->newton));
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));
   m->scaled_dt = -1;
   m->predictor = PREDICTOR_PREVIOUS;
@@ -83,6 +83,7 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U_old, Vec U, PetscReal t_
   st->newton_iterations = res.iterations;
   st->factorizations    = res.factorizations;
   st->backtracks        = res.backtracks;
+  st->linear_iterations = res.linear_iterations;
   st->residual0         = res.fnorm0;
   st->residual          = res.fnorm;
   st->tolerance         = res.tolerance;

@@ -55,6 +55,13 @@ PetscErrorCode FsiProblemJacobianCallback(void *ctx, Vec U, Mat J)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiProblemMatrixCallback(void *ctx, Mat *J)
+{
+  PetscFunctionBeginUser;
+  PetscCall(FsiProblemCreateMatrix((FsiProblem)ctx, J));
+  PetscFunctionReturn(0);
+}
+
 static FsiField NaturalField(PetscInt f)
 {
   return (f == FSI_FIELD_V || f == FSI_FIELD_P) ? FSI_FIELD_V : FSI_FIELD_XI;

@@ -2,6 +2,17 @@
  * SUNLinearSolver around a KSP (preonly + LU + MUMPS), the residual and Jacobian callbacks,
  * and the translation of KINSOL's flags into results and PETSc errors.
  *
+ * Two linear solvers (-newton_linear_solver):
+ *   direct: each Newton step solves J(u_k) p = -F with a fresh MUMPS LU of J(u_k);
+ *   gmres:  each Newton step solves the same system with GMRES (KINSOL's SPGMR), the exact
+ *           Jacobian action J(u_k) v (the assembled matrix, MatMult), right-preconditioned by
+ *           a MUMPS LU of an earlier Jacobian.  The LU is kept across Newton iterations and
+ *           time steps.  GMRES is allowed -newton_gmres_maxl iterations (no restart); when a
+ *           stale LU makes it fail, KINSOL itself refactors at the current iterate and
+ *           retries the step (KINLinSolDrv's recovery), so the lag needs no guessing.  The
+ *           Newton steps are those of the exact Jacobian (to the GMRES tolerance), so the
+ *           convergence stays quadratic while most factorizations are skipped.
+ *
  * KINSOL facts relied on (SUNDIALS 6.4.1): with a DIRECT linear solver KINSOL zeroes the
  * matrix (ops->zero) before every Jacobian call; KINSetMaxSetupCalls(1) makes it an exact
  * Newton method (the default, 10, is a modified Newton); a positive return from the residual
@@ -13,15 +24,22 @@
 #include <nvector/nvector_petsc.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 
 struct _n_FsiNewton {
   MPI_Comm        comm;
   SUNContext      sunctx;
   void           *kmem;
   SUNMatrix       A;
-  SUNLinearSolver LS;
+  SUNLinearSolver LS, LS_gmres;
   KSP             ksp;
-  Mat             J;
+  Mat             J, P; /* P: the lagged preconditioner's matrix (gmres) */
+  Vec             pc_work;
+  FsiMatrixCreateFn create_matrix;
+  PetscInt        linear_solver; /* 0 direct, 1 gmres */
+  PetscInt        gmres_maxl;
+  PetscReal       gmres_eta;
+  long int        lin_iters_total;
   Vec             u_work, F_work;
   N_Vector        nu, nuscale, nfscale;
   Vec             uscale, fscale;
@@ -186,6 +204,61 @@ static int JacobianCallback(N_Vector u, N_Vector fu, SUNMatrix J, void *user, N_
   return 0;
 }
 
+/* gmres mode: factor the Jacobian at u as the preconditioner */
+static PetscErrorCode PrecSetupPetsc(FsiNewton nt, Vec u)
+{
+  PetscFunctionBeginUser;
+  if (!nt->P) PetscCall(nt->create_matrix(nt->ctx, &nt->P));
+  PetscCall(nt->jacobian(nt->ctx, u, nt->P));
+  PetscCall(FactorPetsc(nt, nt->P));
+  PetscFunctionReturn(0);
+}
+
+static int PrecSetupCallback(N_Vector uu, N_Vector uscale, N_Vector fval, N_Vector fscale, void *user)
+{
+  FsiNewton nt = (FsiNewton)user;
+  (void)uscale;
+  (void)fval;
+  (void)fscale;
+  if (PetscPushErrorHandler(PetscReturnErrorHandler, NULL)) return -1;
+  PetscErrorCode ierr = PrecSetupPetsc(nt, N_VGetVector_Petsc(uu));
+  if (PetscPopErrorHandler()) return -1;
+  if (ierr) {
+    nt->callback_error = ierr;
+    return -1;
+  }
+  return 0;
+}
+
+static int PrecSolveCallback(N_Vector uu, N_Vector uscale, N_Vector fval, N_Vector fscale, N_Vector vv, void *user)
+{
+  FsiNewton nt = (FsiNewton)user;
+  Vec       v  = N_VGetVector_Petsc(vv);
+  (void)uu;
+  (void)uscale;
+  (void)fval;
+  (void)fscale;
+  /* KSPSolve needs distinct vectors */
+  if (SolvePetsc(nt, nt->pc_work, v) || VecCopy(nt->pc_work, v)) return -1;
+  return 0;
+}
+
+/* the exact Jacobian action: assemble J(u) once per Newton iterate, then multiply */
+static int JacTimesCallback(N_Vector v, N_Vector Jv, N_Vector uu, booleantype *new_uu, void *user)
+{
+  FsiNewton nt = (FsiNewton)user;
+  if (*new_uu) {
+    PetscErrorCode ierr = nt->jacobian(nt->ctx, N_VGetVector_Petsc(uu), nt->J);
+    if (ierr) {
+      nt->callback_error = ierr;
+      return -1;
+    }
+    *new_uu = SUNFALSE;
+  }
+  if (MatMult(nt->J, N_VGetVector_Petsc(v), N_VGetVector_Petsc(Jv))) return -1;
+  return 0;
+}
+
 static void ErrorHandler(int error_code, const char *module, const char *function, char *msg, void *user)
 {
   FsiNewton nt = (FsiNewton)user;
@@ -208,7 +281,7 @@ static void InfoHandler(const char *module, const char *function, char *msg, voi
     PetscCheck(flag_ >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "KINSOL call %s failed with flag %d (%s)", #call, flag_, KINGetReturnFlagName(flag_)); \
   } while (0)
 
-PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, void *ctx, FsiTimers *timers, FsiNewton *newton)
+PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, FsiMatrixCreateFn create_matrix, void *ctx, FsiTimers *timers, FsiNewton *newton)
 {
   FsiNewton nt;
 
@@ -216,6 +289,7 @@ PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidual
   PetscCall(PetscNew(&nt));
   nt->comm            = comm;
   nt->J               = J;
+  nt->create_matrix   = create_matrix;
   nt->residual        = residual;
   nt->jacobian        = jacobian;
   nt->ctx             = ctx;
@@ -226,11 +300,14 @@ PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidual
   nt->max_it          = 20;
   nt->max_setup_calls = 1;
   nt->strategy        = KIN_LINESEARCH;
+  nt->gmres_maxl      = 10;
+  nt->gmres_eta       = 1e-6;
   PetscCheck(SUNContext_Create((void *)&nt->comm, &nt->sunctx) == 0, comm, PETSC_ERR_LIB, "SUNContext_Create failed");
   PetscCall(VecDuplicate(u_template, &nt->u_work));
   PetscCall(VecDuplicate(u_template, &nt->F_work));
   PetscCall(VecDuplicate(u_template, &nt->uscale));
   PetscCall(VecDuplicate(u_template, &nt->fscale));
+  PetscCall(VecDuplicate(u_template, &nt->pc_work));
   PetscCall(VecSet(nt->uscale, 1.0));
   PetscCall(VecSet(nt->fscale, 1.0));
   nt->nu      = N_VMake_Petsc(nt->u_work, nt->sunctx);
@@ -289,6 +366,12 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
   PetscCall(PetscOptionsBool("-reuse_factorization", "start each solve with the previous solve's factored Jacobian [-]", NULL, nt->reuse_factorization, &nt->reuse_factorization, NULL));
   PetscCall(PetscOptionsBool("-monitor", "print KINSOL's iteration history [-]", NULL, nt->monitor, &nt->monitor, NULL));
   {
+    static const char *const solvers[] = {"direct", "gmres", "LinearSolver", "", NULL};
+    PetscCall(PetscOptionsEList("-linear_solver", "Newton step: direct (a fresh MUMPS LU every iteration) or gmres (exact Jacobian action, preconditioned by a lagged MUMPS LU)", NULL, solvers, 2, solvers[nt->linear_solver], &nt->linear_solver, NULL));
+    PetscCall(PetscOptionsInt("-gmres_maxl", "gmres: iterations allowed per Newton step before the preconditioner is refactored [-]", NULL, nt->gmres_maxl, &nt->gmres_maxl, NULL));
+    PetscCall(PetscOptionsReal("-gmres_eta", "gmres: relative tolerance of each linear solve (constant forcing term) [-]", NULL, nt->gmres_eta, &nt->gmres_eta, NULL));
+  }
+  {
     static const char *const globalizations[] = {"backtrack", "none", "Globalization", "", NULL};
     PetscInt                 g                = nt->strategy == KIN_NONE ? 1 : 0;
     PetscCall(PetscOptionsEList("-linesearch", "globalisation: backtrack (KINSOL line search on the scaled residual norm) or none (full Newton steps, halved only at an inadmissible state)", NULL, globalizations, 2, globalizations[g], &g, NULL));
@@ -299,6 +382,22 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
   PetscCheck(nt->max_it >= 1 && nt->max_setup_calls >= 1, nt->comm, PETSC_ERR_USER_INPUT, "Newton iteration limits must be positive");
   PetscCall(KSPSetOptionsPrefix(nt->ksp, prefix));
   PetscCall(KSPSetFromOptions(nt->ksp));
+  if (nt->linear_solver == 1) {
+    PetscCheck(nt->create_matrix, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "gmres Newton needs a matrix factory");
+    PetscCheck(nt->gmres_maxl >= 1 && nt->gmres_eta > 0 && nt->gmres_eta < 1, nt->comm, PETSC_ERR_USER_INPUT, "gmres options must satisfy maxl >= 1, 0 < eta < 1");
+    if (!nt->LS_gmres) {
+      nt->LS_gmres = SUNLinSol_SPGMR(nt->nu, SUN_PREC_RIGHT, (int)nt->gmres_maxl, nt->sunctx);
+      PetscCheck(nt->LS_gmres, nt->comm, PETSC_ERR_LIB, "SUNLinSol_SPGMR failed");
+      KinCall(SUNLinSol_SPGMRSetGSType(nt->LS_gmres, SUN_MODIFIED_GS));
+      KinCall(KINSetLinearSolver(nt->kmem, nt->LS_gmres, NULL));
+      KinCall(KINSetPreconditioner(nt->kmem, PrecSetupCallback, PrecSolveCallback));
+      KinCall(KINSetJacTimesVecFn(nt->kmem, JacTimesCallback));
+    }
+    KinCall(KINSetEtaForm(nt->kmem, KIN_ETACONSTANT));
+    KinCall(KINSetEtaConstValue(nt->kmem, nt->gmres_eta));
+    /* no scheduled refresh: KINSOL refactors when a linear solve with the stale LU fails */
+    nt->max_setup_calls = PetscMax(nt->max_setup_calls, 100000);
+  }
   KinCall(KINSetNumMaxIters(nt->kmem, nt->max_it));
   KinCall(KINSetMaxSetupCalls(nt->kmem, nt->max_setup_calls));
   KinCall(KINSetScaledStepTol(nt->kmem, nt->scsteptol));
@@ -351,7 +450,8 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   res->tolerance = PetscMax(nt->rtol * res->fnorm0, nt->atol);
   PetscCall(VecCopy(U, nt->u_work));
   KinCall(KINSetFuncNormTol(nt->kmem, res->tolerance));
-  KinCall(KINSetNoInitSetup(nt->kmem, nt->reuse_factorization && nt->factorizations > 0 ? SUNTRUE : SUNFALSE));
+  const PetscBool reuse = nt->linear_solver == 1 ? (PetscBool)(nt->factorizations > 0) : (PetscBool)(nt->reuse_factorization && nt->factorizations > 0);
+  KinCall(KINSetNoInitSetup(nt->kmem, reuse ? SUNTRUE : SUNFALSE));
   PetscInt before = nt->factorizations;
   nt->result      = res;
   int      flag   = KINSol(nt->kmem, nt->nu, (int)nt->strategy, nt->nuscale, nt->nfscale);
@@ -361,6 +461,12 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   KINGetNumFuncEvals(nt->kmem, &nfe);
   KINGetNumJacEvals(nt->kmem, &nje);
   KINGetNumBacktrackOps(nt->kmem, &nbt);
+  if (nt->linear_solver == 1) {
+    long int nli = 0;
+    KINGetNumLinIters(nt->kmem, &nli);
+    res->linear_iterations = (PetscInt)(nli - nt->lin_iters_total);
+    nt->lin_iters_total    = nli;
+  }
   res->iterations           = (PetscInt)nni;
   res->residual_evaluations = (PetscInt)nfe + 1;
   res->jacobian_evaluations = (PetscInt)nje;
@@ -388,6 +494,9 @@ PetscErrorCode FsiNewtonDestroy(FsiNewton *newton)
   FsiNewton nt = *newton;
   KINFree(&nt->kmem);
   SUNLinSolFree(nt->LS);
+  if (nt->LS_gmres) SUNLinSolFree(nt->LS_gmres);
+  PetscCall(MatDestroy(&nt->P));
+  PetscCall(VecDestroy(&nt->pc_work));
   SUNMatDestroy(nt->A);
   N_VDestroy(nt->nu);
   N_VDestroy(nt->nuscale);
