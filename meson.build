@@ -38,6 +38,8 @@ libstenofsi_src = files(
   'src/solver/kinsol_adapter.c',
   'src/schemes/scheme.c',
   'src/schemes/monolithic.c',
+  'src/schemes/partitioned.c',
+  'src/schemes/block.c',
   'src/post/fields.c',
   'src/io/output.c',
   'src/case.c',

@@ -33,6 +33,10 @@ struct _n_FsiRun {
   PetscReal      max_speed_last, max_speed, max_speed_time;
   PetscBool      failed;
   char           reason[512];
+  PetscInt       failed_step;
+  PetscReal      failed_time, max_displacement_allowed;
+  PetscBool      partitioned;
+  PetscInt       coupling_total, coupling_max;
 };
 
 static PetscErrorCode LocateForceBoundaries(FsiRun run)
@@ -66,7 +70,8 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   PetscCall(FsiCaseSetFromOptions(comm, case_file, &run->c));
   PetscCall(PetscStrncpy(run->scheme_name, "monolithic", sizeof run->scheme_name));
   PetscOptionsBegin(comm, NULL, "Scheme", NULL);
-  PetscCall(PetscOptionsString("-scheme", "time-step scheme: monolithic (one Newton solve of the whole residual per step)", NULL, run->scheme_name, run->scheme_name, sizeof run->scheme_name, NULL));
+  PetscCall(PetscOptionsReal("-fail_max_displacement", "stop the run as diverged when a displacement exceeds this (default: a tenth of the domain's size) [m]", NULL, run->max_displacement_allowed, &run->max_displacement_allowed, NULL));
+  PetscCall(PetscOptionsString("-scheme", "time-step scheme: monolithic (one Newton solve of the whole residual per step) or partitioned (the paper's staggered fluid / wall / mesh loop)", NULL, run->scheme_name, run->scheme_name, sizeof run->scheme_name, NULL));
   PetscOptionsEnd();
 
   PetscCall(FsiCaseLoadMesh(comm, &run->c, &mesh));
@@ -75,6 +80,8 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   run->prob->steady = run->c.steady;
   PetscCall(FsiProblemSetUp(run->prob));
   PetscCall(FsiSchemeCreate(run->prob, run->scheme_name, &run->scheme));
+  PetscCall(PetscStrcmp(run->scheme_name, "partitioned", &run->partitioned));
+  if (run->max_displacement_allowed <= 0) run->max_displacement_allowed = 1e5 * run->prob->scale[FSI_FIELD_XI]; /* scale = 1e-6 x domain size */
   PetscCall(FsiProbesLocate(run->prob->mesh, run->c.nprobes, run->c.probes, run->probes));
   PetscCall(LocateForceBoundaries(run));
   PetscCall(FsiMeshFindBoundary(run->prob->mesh, "inlet", &run->flux_bd[0]));
@@ -104,6 +111,7 @@ static PetscErrorCode OpenOutputs(FsiRun run)
   run->series = fopen(path, "w");
   PetscCheck(run->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
   fprintf(run->series, "step,t,dt,inlet_U,newton_iterations,residual,factorizations");
+  if (run->partitioned) fprintf(run->series, ",coupling_iterations,interface_residual");
   for (PetscInt k = 0; k < run->c.nprobes; k++) {
     const char *n = run->probes[k].name;
     fprintf(run->series, ",%s_speed,%s_pressure,%s_viscosity,%s_max_shear_stress", n, n, n, n);
@@ -175,6 +183,7 @@ static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, co
   PetscFunctionBeginUser;
   if (run->rank) PetscFunctionReturn(0);
   fprintf(f, "%d,%.10g,%.6g,%.12g,%d,%.4e,%d", (int)step, (double)run->t, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, run->t) : 0), (int)st->newton_iterations, (double)st->residual, (int)st->factorizations);
+  if (run->partitioned) fprintf(f, ",%d,%.4e", (int)st->coupling_iterations, (double)st->interface_residual);
   for (PetscInt k = 0; k < run->c.nprobes; k++) {
     const FsiPointValues *v = &run->probe_last[k];
     if (v->fluid) fprintf(f, ",%.8e,%.8e,%.8e,%.8e", (double)v->speed, (double)v->p, (double)v->mu, (double)v->max_shear);
@@ -241,7 +250,11 @@ static PetscErrorCode WriteSummary(FsiRun run)
   PetscCall(FsiJsonBeginObject(&j, NULL));
   PetscCall(FsiJsonString(&j, "case", run->c.case_name));
   PetscCall(FsiJsonString(&j, "status", run->failed ? "failed" : "ok"));
-  if (run->failed) PetscCall(FsiJsonString(&j, "reason", run->reason));
+  if (run->failed) {
+    PetscCall(FsiJsonString(&j, "reason", run->reason));
+    PetscCall(FsiJsonInt(&j, "failed_step", run->failed_step));
+    PetscCall(FsiJsonReal(&j, "failed_time", run->failed_time));
+  }
   PetscCall(FsiJsonString(&j, "scheme", run->scheme_name));
   PetscCall(FsiJsonString(&j, "mesh", run->prob->mesh->source));
   PetscCall(FsiJsonInt(&j, "cells", run->prob->mesh->ncells));
@@ -260,6 +273,13 @@ static PetscErrorCode WriteSummary(FsiRun run)
   PetscCall(FsiJsonInt(&j, "max", run->newton_max));
   PetscCall(FsiJsonEndObject(&j));
   PetscCall(FsiJsonInt(&j, "factorizations", run->factorizations));
+  if (run->partitioned) {
+    PetscCall(FsiJsonBeginObject(&j, "coupling"));
+    PetscCall(FsiJsonInt(&j, "total", run->coupling_total));
+    PetscCall(FsiJsonReal(&j, "mean", run->steps ? (PetscReal)run->coupling_total / run->steps : 0));
+    PetscCall(FsiJsonInt(&j, "max", run->coupling_max));
+    PetscCall(FsiJsonEndObject(&j));
+  }
   PetscCall(FsiJsonBeginObject(&j, "wall_time_s"));
   PetscCall(FsiJsonReal(&j, "total", total));
   PetscCall(FsiJsonReal(&j, "per_step", run->steps ? total / run->steps : 0));
@@ -360,12 +380,32 @@ PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
     PetscReal      dt    = c->steady ? c->dt : t_new - run->t;
     PetscCall(PetscTime(&t0));
     PetscCall(FsiSchemeStep(run->scheme, run->U_old, run->U, t_new, dt, &st));
+    if (st.converged) {
+      /* a converged state can still be a diverging run: non-finite values or a runaway displacement */
+      PetscReal umax;
+      PetscCall(VecNorm(run->U, NORM_INFINITY, &umax));
+      if (PetscIsInfOrNanReal(umax)) {
+        st.converged = PETSC_FALSE;
+        PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "non-finite values in the solution"));
+      } else if (run->prob->layout->active[FSI_FIELD_XI]) {
+        PetscReal dmax;
+        PetscCall(FsiProblemMaxDisplacement(run->prob, run->U, &dmax));
+        if (dmax > run->max_displacement_allowed) {
+          st.converged = PETSC_FALSE;
+          PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "the displacement reached %.3e m, beyond -fail_max_displacement %.3e m: the scheme diverges", (double)dmax, (double)run->max_displacement_allowed));
+        }
+      }
+    }
     if (!st.converged) {
-      run->failed = PETSC_TRUE;
-      PetscCall(PetscSNPrintf(run->reason, sizeof run->reason, "step %d at t = %.6g s did not converge: %s", (int)step, (double)t_new, st.reason));
-      PetscCall(PetscPrintf(run->comm, "stenofsi: %s\n", run->reason));
+      run->failed      = PETSC_TRUE;
+      run->failed_step = step;
+      run->failed_time = t_new;
+      PetscCall(PetscSNPrintf(run->reason, sizeof run->reason, "step %d at t = %.6g s failed: %s", (int)step, (double)t_new, st.reason));
+      PetscCall(PetscFPrintf(run->comm, stderr, "stenofsi: %s\n", run->reason));
       break;
     }
+    run->coupling_total += st.coupling_iterations;
+    run->coupling_max = PetscMax(run->coupling_max, st.coupling_iterations);
     run->t = t_new;
     run->steps++;
     run->newton_total += st.newton_iterations;

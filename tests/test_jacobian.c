@@ -87,7 +87,7 @@ static PetscErrorCode CheckConfig(const Config *cfg)
   IS is[FSI_NFIELDS];
   for (PetscInt f = 0; f < FSI_NFIELDS; f++) {
     FsiField fld = (FsiField)f;
-    if (prob->layout->active[f]) PetscCall(FsiLayoutCreateFieldIS(prob->layout, 1, &fld, 0, &is[f]));
+    if (prob->layout->active[f]) PetscCall(FsiLayoutCreateFieldIS(prob->layout, 1, &fld, 0, 0, &is[f]));
   }
   for (PetscInt r = 0; r < FSI_NFIELDS; r++)
     for (PetscInt c = 0; c < FSI_NFIELDS; c++) {

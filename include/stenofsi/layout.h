@@ -86,8 +86,10 @@ PetscErrorCode FsiLayoutDestroy(FsiLayout *layout);
 PetscErrorCode FsiLayoutCreateGlobalVector(FsiLayout layout, Vec *v);
 PetscErrorCode FsiLayoutCreateLocalVector(FsiLayout layout, Vec *v);
 PetscErrorCode FsiLayoutGlobalToLocal(FsiLayout layout, Vec global, Vec local);
-/* The owned dofs of a field (for per-field norms and the partitioned scheme's blocks). */
-PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt region_kind_mask, IS *is);
+/* The owned dofs of some fields at nodes whose kinds (1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID)
+ * intersect include_mask (0: any node) and not exclude_mask: per-field norms, the
+ * partitioned scheme's blocks. */
+PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt include_mask, PetscInt exclude_mask, IS *is);
 PetscErrorCode FsiLayoutView(FsiLayout layout);
 
 #endif

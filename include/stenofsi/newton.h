@@ -32,6 +32,9 @@ typedef struct _n_FsiNewton *FsiNewton;
 PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, FsiMatrixCreateFn create_matrix, void *ctx, FsiTimers *timers, FsiNewton *newton);
 /* prefix: "newton_" for the monolithic solve; sub-solves of the partitioned scheme use their own */
 PetscErrorCode FsiNewtonSetFromOptions(FsiNewton newton, const char *prefix);
+/* Defaults before SetFromOptions: start each solve with the previous factorization, and
+ * rebuild the Jacobian only every max_setup_calls iterations (a nearly linear block). */
+PetscErrorCode FsiNewtonSetReuse(FsiNewton newton, PetscBool reuse_factorization, PetscInt max_setup_calls);
 /* uscale: 1/typical size of each unknown; fscale: 1/typical size of each residual row. */
 PetscErrorCode FsiNewtonSetScaling(FsiNewton newton, Vec uscale, Vec fscale);
 PetscErrorCode FsiNewtonSolve(FsiNewton newton, Vec U, FsiNewtonResult *result);

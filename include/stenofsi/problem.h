@@ -133,6 +133,17 @@ PetscErrorCode FsiInletVelocity(const FsiInlet *inlet, const PetscReal X[2], Pet
  * fluid exerts on the body (N/m).  A node on two listed boundaries counts for the first. */
 PetscErrorCode FsiProblemBoundaryForces(FsiProblem prob, Vec U, PetscInt nb, const PetscInt *boundaries, PetscReal (*force)[2]);
 
+/* Largest |xi| over the nodes (m). */
+PetscErrorCode FsiProblemMaxDisplacement(FsiProblem prob, Vec U, PetscReal *dmax);
+
+/* Given fields of the partitioned scheme: the fluid's geometry (xi slots of a full-layout
+ * vector), mesh velocity (xi slots) and convecting velocity (v slots); NULL: not given
+ * (the fluid then uses the unknown xi, w = (xi - xi^n)/dt, and c = v - w). */
+PetscErrorCode FsiProblemSetGivenFields(FsiProblem prob, Vec geometry, Vec mesh_velocity, Vec convection);
+/* gamma2 = 2 D:D of U's velocity at every quadrature point of the owned fluid cells
+ * ([ncells][nq], other entries untouched): the shear rate lagged viscosities use. */
+PetscErrorCode FsiProblemLaggedShearRate(FsiProblem prob, Vec U, PetscReal *gamma2);
+
 /* Post-processing on full arrays (a state gathered in global numbering): the fluid
  * kernel's point state in a fluid cell, and the displacement and wall pressure p_hs (the
  * rest value added back) in any cell. */

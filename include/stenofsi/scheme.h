@@ -1,5 +1,5 @@
 /* Time-step schemes over one problem: "monolithic" (one Newton solve of the whole residual
- * per step) and, later, "partitioned" (the paper's staggered loop).  Selected by name with
+ * per step) and "partitioned" (the paper's staggered loop over fluid, wall and mesh blocks).  Selected by name with
  * -scheme; each is a static const ops table. */
 #ifndef STENOFSI_SCHEME_H
 #define STENOFSI_SCHEME_H
@@ -32,6 +32,7 @@ struct _n_FsiScheme {
 };
 
 extern const FsiSchemeOps FsiSchemeMonolithic;
+extern const FsiSchemeOps FsiSchemePartitioned;
 
 PetscErrorCode FsiSchemeCreate(FsiProblem prob, const char *name, FsiScheme *scheme);
 PetscErrorCode FsiSchemeStep(FsiScheme scheme, Vec U_old, Vec U, PetscReal t_new, PetscReal dt, FsiStepStats *stats);

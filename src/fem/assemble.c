@@ -772,3 +772,61 @@ PetscErrorCode FsiProblemDisplacementAt(FsiProblem prob, const PetscScalar *u, P
   if (cd.has_phs) *p_hs += FsiSolidRestPressure(&prob->solid[cd.region]);
   PetscFunctionReturn(0);
 }
+
+/* Scatter a given global full-layout vector into its local copy (created on first use). */
+static PetscErrorCode SetGiven(FsiProblem prob, Vec given, Vec *loc)
+{
+  PetscFunctionBeginUser;
+  if (!given) {
+    PetscCall(VecDestroy(loc));
+    PetscFunctionReturn(0);
+  }
+  if (!*loc) PetscCall(FsiLayoutCreateLocalVector(prob->layout, loc));
+  PetscCall(FsiLayoutGlobalToLocal(prob->layout, given, *loc));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemSetGivenFields(FsiProblem prob, Vec geometry, Vec mesh_velocity, Vec convection)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SetGiven(prob, geometry, &prob->geometry_loc));
+  PetscCall(SetGiven(prob, mesh_velocity, &prob->mesh_velocity_loc));
+  PetscCall(SetGiven(prob, convection, &prob->convection_loc));
+  prob->fluid.mesh_velocity_given = mesh_velocity ? PETSC_TRUE : PETSC_FALSE;
+  prob->fluid.convection_lagged   = convection ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemLaggedShearRate(FsiProblem prob, Vec U, PetscReal *gamma2)
+{
+  LocalArrays    la;
+  FsiFluidParams saved = prob->fluid;
+  Vec            geo = prob->geometry_loc, w = prob->mesh_velocity_loc, conv = prob->convection_loc;
+
+  PetscFunctionBeginUser;
+  /* the shear rate of U's own velocity, on U's own geometry */
+  prob->geometry_loc = prob->mesh_velocity_loc = prob->convection_loc = NULL;
+  prob->fluid.viscosity_lagged = PETSC_FALSE;
+  prob->fluid.steady           = PETSC_TRUE;
+  PetscCall(GetLocalArrays(prob, U, &la));
+  for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
+    CellData cd;
+    if (prob->part.cell_owner[c] != prob->part.rank || prob->mesh->regions[prob->mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    GatherCell(prob, &la, c, &cd);
+    for (PetscInt q = 0; q < prob->tab.q.n; q++) {
+      PointBasis    pb;
+      FsiFluidPoint pt;
+      FsiFluidState st;
+      PetscCheck(EvalBasis(prob, &cd, q, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+      PetscCall(FluidPoint(prob, &cd, 0, &pb, &pt));
+      PetscCheck(FsiFluidSetup(&prob->fluid, &pt, &st), PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted cell %" PetscInt_FMT " in the lagged shear rate", c);
+      gamma2[c * prob->tab.q.n + q] = st.gamma2;
+    }
+  }
+  PetscCall(RestoreLocalArrays(prob, &la));
+  prob->fluid        = saved;
+  prob->geometry_loc = geo;
+  prob->mesh_velocity_loc = w;
+  prob->convection_loc    = conv;
+  PetscFunctionReturn(0);
+}

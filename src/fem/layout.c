@@ -335,9 +335,9 @@ PetscErrorCode FsiLayoutGlobalToLocal(FsiLayout layout, Vec global, Vec local)
   PetscFunctionReturn(0);
 }
 
-/* Owned dofs of the given fields at nodes whose kinds intersect region_kind_mask
- * (1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID, or both; 0 means any node). */
-PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt region_kind_mask, IS *is)
+/* Owned dofs of the given fields at nodes whose kinds intersect include_mask (0: any node)
+ * and not exclude_mask (kinds: 1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID). */
+PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt include_mask, PetscInt exclude_mask, IS *is)
 {
   PetscInt *idx, n = 0, nown = layout->rend - layout->rstart;
 
@@ -347,7 +347,9 @@ PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const 
     PetscBool take = PETSC_FALSE;
     for (PetscInt k = 0; k < nfields; k++)
       if (layout->owned_field[i] == (PetscInt)fields[k]) take = PETSC_TRUE;
-    if (take && region_kind_mask && !(layout->mesh->node_kinds[layout->owned_node[i]] & region_kind_mask)) take = PETSC_FALSE;
+    const PetscInt kinds = layout->mesh->node_kinds[layout->owned_node[i]];
+    if (take && include_mask && !(kinds & include_mask)) take = PETSC_FALSE;
+    if (take && (kinds & exclude_mask)) take = PETSC_FALSE;
     if (take) idx[n++] = layout->rstart + i;
   }
   PetscCall(ISCreateGeneral(layout->comm, n, idx, PETSC_OWN_POINTER, is));

@@ -265,3 +265,21 @@ PetscErrorCode FsiProblemSetStep(FsiProblem prob, Vec U_old, PetscReal t_new, Pe
   prob->fluid.steady = prob->steady;
   PetscFunctionReturn(0);
 }
+
+PetscErrorCode FsiProblemMaxDisplacement(FsiProblem prob, Vec U, PetscReal *dmax)
+{
+  const FsiLayout    L = prob->layout;
+  const PetscScalar *u;
+
+  PetscFunctionBeginUser;
+  *dmax = 0;
+  PetscCall(VecGetArrayRead(U, &u));
+  for (PetscInt i = 0; i + 1 < L->rend - L->rstart; i++)
+    if (L->owned_field[i] == FSI_FIELD_XI && L->owned_field[i + 1] == FSI_FIELD_XI && L->owned_node[i] == L->owned_node[i + 1]) {
+      *dmax = PetscMax(*dmax, PetscSqrtReal(PetscSqr(PetscRealPart(u[i])) + PetscSqr(PetscRealPart(u[i + 1]))));
+      i++;
+    }
+  PetscCall(VecRestoreArrayRead(U, &u));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dmax, 1, MPIU_REAL, MPIU_MAX, prob->comm));
+  PetscFunctionReturn(0);
+}

@@ -1,7 +1,7 @@
 /* Scheme selection and what the schemes share: Newton callbacks and scaling. */
 #include <stenofsi/scheme.h>
 
-static const FsiSchemeOps *const schemes[] = {&FsiSchemeMonolithic, NULL};
+static const FsiSchemeOps *const schemes[] = {&FsiSchemeMonolithic, &FsiSchemePartitioned, NULL};
 
 PetscErrorCode FsiSchemeCreate(FsiProblem prob, const char *name, FsiScheme *scheme)
 {
@@ -17,7 +17,7 @@ PetscErrorCode FsiSchemeCreate(FsiProblem prob, const char *name, FsiScheme *sch
   }
   if (!s->ops) {
     PetscCall(PetscFree(s));
-    SETERRQ(prob->comm, PETSC_ERR_USER_INPUT, "unknown -scheme %s (available: monolithic)", name);
+    SETERRQ(prob->comm, PETSC_ERR_USER_INPUT, "unknown -scheme %s (available: monolithic, partitioned)", name);
   }
   PetscCall(s->ops->setup(s));
   *scheme = s;

@@ -405,6 +405,14 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiNewtonSetReuse(FsiNewton nt, PetscBool reuse_factorization, PetscInt max_setup_calls)
+{
+  PetscFunctionBeginUser;
+  nt->reuse_factorization = reuse_factorization;
+  nt->max_setup_calls     = max_setup_calls;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiNewtonSetScaling(FsiNewton nt, Vec uscale, Vec fscale)
 {
   PetscFunctionBeginUser;
@@ -472,11 +480,12 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   res->jacobian_evaluations = (PetscInt)nje;
   res->backtracks           = (PetscInt)nbt;
   res->factorizations       = nt->factorizations - before;
-  /* the final residual, measured the same way as the initial one */
-  PetscCall(nt->residual(nt->ctx, nt->u_work, F, &admissible));
-  if (admissible) PetscCall(ScaledNorm(nt, F, &res->fnorm));
-  else res->fnorm = PETSC_INFINITY;
+  /* the final residual: KINSOL's last evaluation is at the returned iterate (an accepted
+   * step), and the callback recorded its scaled norm */
   PetscCall(VecDestroy(&F));
+  admissible  = (PetscBool)(res->nhistory > 0);
+  res->fnorm  = admissible ? res->history[res->nhistory - 1] : PETSC_INFINITY;
+  if (flag == KIN_INITIAL_GUESS_OK) res->fnorm = res->fnorm0;
   res->converged = (PetscBool)(flag >= 0 && admissible && res->fnorm <= res->tolerance);
   if (res->converged) {
     PetscCall(VecCopy(nt->u_work, U));
