@@ -47,7 +47,8 @@ libstenofsi_src = files(
 )
 
 # The paper geometry is compiled in, so that the paper case runs without a mesh file.
-python = find_program('python3')
+# Debian's interpreter (python3-matplotlib lives there), whatever else is on PATH
+python = find_program('/usr/bin/python3', 'python3')
 embedded_geo = custom_target('embedded_geo',
   input : 'meshes/stenosis2d.geo',
   output : 'embedded_stenosis2d_geo.c',

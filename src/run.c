@@ -388,11 +388,16 @@ PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
         st.converged = PETSC_FALSE;
         PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "non-finite values in the solution"));
       } else if (run->prob->layout->active[FSI_FIELD_XI]) {
-        PetscReal dmax;
+        PetscReal dmax, at[2];
+        PetscBool admissible;
         PetscCall(FsiProblemMaxDisplacement(run->prob, run->U, &dmax));
+        PetscCall(FsiProblemCheckAdmissible(run->prob, run->U, &admissible, at));
         if (dmax > run->max_displacement_allowed) {
           st.converged = PETSC_FALSE;
           PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "the displacement reached %.3e m, beyond -fail_max_displacement %.3e m: the scheme diverges", (double)dmax, (double)run->max_displacement_allowed));
+        } else if (!admissible) {
+          st.converged = PETSC_FALSE;
+          PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "a cell near (%g, %g) is inverted (J <= 0) with displacements up to %.3e m: the motion folded the mesh", (double)at[0], (double)at[1], (double)dmax));
         }
       }
     }

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Command-line behaviour of stenofsi: bad input gives a one-line error naming the problem
 and a nonzero exit, and writes nothing; -help lists the options with their units.
 usage: test_cli.py STENOFSI SOURCE_DIR WORK_DIR"""

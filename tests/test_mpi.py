@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The same run on 1 and 2 MPI ranks (METIS node partition, MPIAIJ, parallel MUMPS) gives
 the same series: Newton iterations equal, probe values and forces to 1e-8 relative.
 usage: test_mpi.py STENOFSI CASE_DIR WORK_DIR [case.opts] [extra options...]"""

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper geometry with rigid walls (cases/paper_rigid.opts), t in [0, 0.25] s, run through
 the stenofsi executable.  Checks, from series.csv and summary.json:
   - the run completes, with at most 4 Newton iterations per step over the first 5 steps

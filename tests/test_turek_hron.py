@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Turek-Hron FSI1 (cases/turek_hron_fsi1.opts, steady, monolithic) on the coarse mesh:
 the flag-tip displacement and the drag and lift on cylinder plus flag against Turek & Hron
 (2006): uy and drag within 1%, lift within 5% (the issue's targets), ux within 2%.

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Write a C file holding the bytes of a text file as a char array (build step)."""
 import sys
 

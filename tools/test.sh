@@ -12,5 +12,5 @@ set +e
 meson test -C "$dir" --print-errorlogs --num-processes 2
 status=$?
 set -e
-python3 tools/test_summary.py "$dir/meson-logs/testlog.json"
+/usr/bin/python3 tools/test_summary.py "$dir/meson-logs/testlog.json"
 exit $status

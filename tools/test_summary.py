@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Print the test results of a meson test log as one line, 'N passed, N failed' (last line)."""
 import json
 import sys

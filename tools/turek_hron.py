@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Turek-Hron FSI1 on a sequence of meshes: runs build/stenofsi on cases/turek_hron_fsi1.opts
 with -mesh_size_factor f for each f, and prints a Markdown table (mesh, DOFs, ux, uy, drag,
 lift at the flag tip A, relative errors against Turek & Hron 2006, Newton iterations, wall

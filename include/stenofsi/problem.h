@@ -133,6 +133,9 @@ PetscErrorCode FsiInletVelocity(const FsiInlet *inlet, const PetscReal X[2], Pet
  * fluid exerts on the body (N/m).  A node on two listed boundaries counts for the first. */
 PetscErrorCode FsiProblemBoundaryForces(FsiProblem prob, Vec U, PetscInt nb, const PetscInt *boundaries, PetscReal (*force)[2]);
 
+/* Every cell keeps J = det(I + grad xi) > 0 at its quadrature points (where: a cell vertex
+ * of an inverted cell). */
+PetscErrorCode FsiProblemCheckAdmissible(FsiProblem prob, Vec U, PetscBool *admissible, PetscReal where[2]);
 /* Largest |xi| over the nodes (m). */
 PetscErrorCode FsiProblemMaxDisplacement(FsiProblem prob, Vec U, PetscReal *dmax);
 
@@ -143,6 +146,10 @@ PetscErrorCode FsiProblemSetGivenFields(FsiProblem prob, Vec geometry, Vec mesh_
 /* gamma2 = 2 D:D of U's velocity at every quadrature point of the owned fluid cells
  * ([ncells][nq], other entries untouched): the shear rate lagged viscosities use. */
 PetscErrorCode FsiProblemLaggedShearRate(FsiProblem prob, Vec U, PetscReal *gamma2);
+
+/* The lagged viscosity at a point of cell `cell` whose nearest quadrature point is q, from
+ * the previous state's shear rate there (the partitioned scheme's mu^n). */
+PetscErrorCode FsiProblemLaggedViscosityAt(FsiProblem prob, PetscInt cell, PetscInt q, PetscReal gamma2_old, PetscReal *mu);
 
 /* Post-processing on full arrays (a state gathered in global numbering): the fluid
  * kernel's point state in a fluid cell, and the displacement and wall pressure p_hs (the

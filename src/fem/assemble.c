@@ -747,7 +747,23 @@ PetscErrorCode FsiProblemFluidPointAt(FsiProblem prob, const PetscScalar *u, con
   PetscCheck(cd.kind == FSI_REGION_FLUID, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "cell %" PetscInt_FMT " is not a fluid cell", cell);
   *ok = EvalBasisAt(&cd, xi, &pb);
   if (!*ok) PetscFunctionReturn(0);
-  PetscCall(FluidPoint(prob, &cd, prob->mu_point[cell * prob->tab.q.n + NearestQuadraturePoint(&prob->tab, xi)], &pb, pt));
+  const PetscInt q_near   = NearestQuadraturePoint(&prob->tab, xi);
+  PetscReal      mu_given = prob->mu_point[cell * prob->tab.q.n + q_near];
+  if (prob->fluid.viscosity_lagged && u_old) {
+    /* the lagged law evaluated here, at the shear rate of the previous state at this point
+     * (not the nearest quadrature point's value) */
+    LocalArrays    lo = {u_old, NULL, NULL, NULL, NULL, PETSC_TRUE};
+    CellData       co;
+    FsiFluidPoint  po;
+    FsiFluidState  so;
+    FsiFluidParams pold = prob->fluid;
+    GatherCell(prob, &lo, cell, &co);
+    PetscCall(FluidPoint(prob, &co, 0, &pb, &po));
+    pold.viscosity_lagged = pold.convection_lagged = pold.mesh_velocity_given = PETSC_FALSE;
+    pold.steady                                                             = PETSC_TRUE;
+    if (FsiFluidSetup(&pold, &po, &so)) PetscCall(FsiProblemLaggedViscosityAt(prob, cell, q_near, so.gamma2, &mu_given));
+  }
+  PetscCall(FluidPoint(prob, &cd, mu_given, &pb, pt));
   /* post-processing reports the state as it is: the fluid at its own geometry */
   FsiFluidParams par = prob->fluid;
   par.mesh_velocity_given = PETSC_FALSE;
@@ -828,5 +844,51 @@ PetscErrorCode FsiProblemLaggedShearRate(FsiProblem prob, Vec U, PetscReal *gamm
   prob->geometry_loc = geo;
   prob->mesh_velocity_loc = w;
   prob->convection_loc    = conv;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemLaggedViscosityAt(FsiProblem prob, PetscInt cell, PetscInt q, PetscReal gamma2_old, PetscReal *mu)
+{
+  PetscFunctionBeginUser;
+  (void)cell;
+  (void)q;
+  FsiViscosityEval(&prob->visc, gamma2_old, mu, NULL);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemCheckAdmissible(FsiProblem prob, Vec U, PetscBool *admissible, PetscReal where[2])
+{
+  LocalArrays la;
+  PetscInt    bad = 0;
+  PetscReal   at[2] = {0, 0};
+
+  PetscFunctionBeginUser;
+  PetscCall(GetLocalArrays(prob, U, &la));
+  for (PetscInt c = 0; c < prob->mesh->ncells && !bad; c++) {
+    CellData cd;
+    if (prob->part.cell_owner[c] != prob->part.rank) continue;
+    GatherCell(prob, &la, c, &cd);
+    for (PetscInt q = 0; q < prob->tab.q.n; q++) {
+      PointBasis pb;
+      PetscReal  u[2], H[2][2];
+      PetscCheck(EvalBasis(prob, &cd, q, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+      InterpolateVector(&pb, cd.xi, u, H);
+      if (!(1 + T2DetIPlusMinusOne(H) > 0)) {
+        bad   = 1;
+        at[0] = cd.xe[0][0];
+        at[1] = cd.xe[0][1];
+        break;
+      }
+    }
+  }
+  PetscCall(RestoreLocalArrays(prob, &la));
+  PetscInt any;
+  PetscCallMPI(MPI_Allreduce(&bad, &any, 1, MPIU_INT, MPI_MAX, prob->comm));
+  *admissible = any ? PETSC_FALSE : PETSC_TRUE;
+  if (where) {
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, at, 2, MPIU_REAL, bad ? MPIU_MAX : MPIU_MAX, prob->comm));
+    where[0] = at[0];
+    where[1] = at[1];
+  }
   PetscFunctionReturn(0);
 }

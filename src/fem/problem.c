@@ -200,7 +200,13 @@ PetscErrorCode FsiProblemSetUp(FsiProblem prob)
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &prob->U_old));
   PetscCall(FsiLayoutCreateLocalVector(prob->layout, &prob->U_old_loc));
   PetscCall(FsiLayoutCreateLocalVector(prob->layout, &prob->U_loc));
-  PetscCall(PetscCalloc1(mesh->ncells * prob->tab.q.n, &prob->mu_point));
+  /* a lagged viscosity starts at its value at rest (zero shear): the initial state */
+  PetscCall(PetscMalloc1(mesh->ncells * prob->tab.q.n, &prob->mu_point));
+  {
+    PetscReal mu_rest;
+    FsiViscosityEval(&prob->visc, 0, &mu_rest, NULL);
+    for (PetscInt i = 0; i < mesh->ncells * prob->tab.q.n; i++) prob->mu_point[i] = mu_rest;
+  }
   PetscCall(PetscMalloc1(mesh->ncells, &prob->ale_cell_factor));
   for (PetscInt c = 0; c < mesh->ncells; c++) {
     PetscReal h = 0;

@@ -133,7 +133,7 @@ static PetscErrorCode LaggedViscosity(FsiProblem prob, Partitioned *m, Vec U_old
   PetscCall(FsiProblemLaggedShearRate(prob, U_old, m->gamma2));
   for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
     if (prob->part.cell_owner[c] != prob->part.rank || prob->mesh->regions[prob->mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
-    for (PetscInt q = 0; q < nq; q++) FsiViscosityEval(&prob->visc, m->gamma2[c * nq + q], &prob->mu_point[c * nq + q], NULL);
+    for (PetscInt q = 0; q < nq; q++) PetscCall(FsiProblemLaggedViscosityAt(prob, c, q, m->gamma2[c * nq + q], &prob->mu_point[c * nq + q]));
   }
   PetscFunctionReturn(0);
 }
