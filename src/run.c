@@ -3,6 +3,7 @@
  * Per step: set the step -> the scheme's solve -> accept -> probes, forces, displacement ->
  * series.csv row -> VTU snapshot when due -> progress line on stderr. */
 #include <stenofsi/run.h>
+#include <stenofsi/zone.h>
 
 #include <string.h>
 
@@ -37,6 +38,20 @@ struct _n_FsiRun {
   PetscReal      failed_time, max_displacement_allowed;
   PetscBool      partitioned;
   PetscInt       coupling_total, coupling_max;
+  /* time averages, solidification zone and rupture */
+  PetscReal     *cell_mu_bar, *cell_speed_bar, *node_mu_bar, *node_speed_bar;
+  PetscReal      space_mu, space_mu_bar;
+  FsiZoneParams  zp;
+  PetscBool      zone_detected;
+  PetscReal      zone_time;
+  FsiZone        zone;
+  FsiRupture     rupture;
+  FILE          *rupture_csv;
+  FsiVtuSeries   zone_vtu;
+  PetscInt       rupture_solves;
+  FsiRuptureResult rupture_last, rupture_peak;
+  PetscReal      rupture_peak_time[6];
+  PetscReal     *zone_u, *zone_u_mean, *zone_smax, *zone_cellfield[3];
 };
 
 static PetscErrorCode LocateForceBoundaries(FsiRun run)
@@ -77,6 +92,8 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   PetscCall(FsiCaseLoadMesh(comm, &run->c, &mesh));
   PetscCall(FsiProblemCreate(comm, mesh, &run->prob));
   PetscCall(FsiProblemSetFromOptions(run->prob));
+  run->zp = (FsiZoneParams){.enabled = PETSC_TRUE, .t0 = 3.0, .mu_th = 0.04, .v_th = 0.001, .crest_x = 0.015, .keep_all = PETSC_FALSE, .E = 14.5e6, .nu = 0.492};
+  PetscCall(FsiZoneParamsSetFromOptions(comm, &run->zp));
   run->prob->steady = run->c.steady;
   PetscCall(FsiProblemSetUp(run->prob));
   PetscCall(FsiSchemeCreate(run->prob, run->scheme_name, &run->scheme));
@@ -94,6 +111,12 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   PetscCall(FsiGatherCreate(run->U, &run->gather));
   PetscCall(FsiGatherCreate(run->U_old, &run->gather_old));
   if (run->rank == 0) PetscCall(FsiNodalFieldsCreate(run->prob->mesh, &run->nodal));
+  {
+    const PetscInt nc = run->prob->mesh->ncells, nn = run->prob->mesh->nnodes;
+    PetscCall(PetscCalloc4(nc, &run->cell_mu_bar, nc, &run->cell_speed_bar, nn, &run->node_mu_bar, nn, &run->node_speed_bar));
+  }
+  /* detection needs the fluid and a run reaching t0 */
+  if (!run->prob->layout->active[FSI_FIELD_V] || run->c.steady || run->c.t_final < run->zp.t0 - 0.5 * run->c.dt) run->zp.enabled = PETSC_FALSE;
   *run_out = run;
   PetscFunctionReturn(0);
 }
@@ -118,7 +141,7 @@ static PetscErrorCode OpenOutputs(FsiRun run)
     if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",%s_ux,%s_uy", n, n);
   }
   for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(run->series, ",%s_fx,%s_fy", run->c.forces[k], run->c.forces[k]);
-  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(run->series, ",max_speed");
+  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(run->series, ",max_speed,viscosity_space_avg,mean_viscosity_space_avg");
   if (run->flux_bd[0] >= 0) fprintf(run->series, ",inlet_flux");
   if (run->flux_bd[1] >= 0) fprintf(run->series, ",outlet_flux");
   if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",max_displacement");
@@ -191,7 +214,7 @@ static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, co
     if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e,%.8e", (double)v->xi[0], (double)v->xi[1]);
   }
   for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(f, ",%.8e,%.8e", (double)run->force_last[k][0], (double)run->force_last[k][1]);
-  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(f, ",%.8e", (double)run->max_speed_last);
+  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(f, ",%.8e,%.8e,%.8e", (double)run->max_speed_last, (double)run->space_mu, (double)run->space_mu_bar);
   for (int k = 0; k < 2; k++)
     if (run->flux_bd[k] >= 0) fprintf(f, ",%.10e", (double)run->flux_last[k]);
   if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e", (double)run->last_disp);
@@ -211,7 +234,7 @@ static PetscErrorCode WriteSnapshot(FsiRun run)
   PetscCall(FsiGatherDo(&run->gather_old, run->prob->U_old, &uo));
   if (run->rank == 0) {
     FsiNodalFields *nf = &run->nodal;
-    FsiVtuField     fields[10];
+    FsiVtuField     fields[12];
     PetscInt        n = 0;
     PetscCall(FsiNodalFieldsCompute(run->prob, u, run->prob->steady ? NULL : uo, nf));
     if (run->prob->layout->active[FSI_FIELD_V]) {
@@ -222,15 +245,190 @@ static PetscErrorCode WriteSnapshot(FsiRun run)
       fields[n++] = (FsiVtuField){"shear_rate", 1, nf->gamma};
       fields[n++] = (FsiVtuField){"max_shear_stress", 1, nf->max_shear};
     }
+    if (run->prob->layout->active[FSI_FIELD_V]) {
+      fields[n++] = (FsiVtuField){"mean_viscosity", 1, run->node_mu_bar};
+      fields[n++] = (FsiVtuField){"mean_speed", 1, run->node_speed_bar};
+    }
     if (run->prob->layout->active[FSI_FIELD_XI]) fields[n++] = (FsiVtuField){"displacement", 2, nf->xi};
     if (run->prob->layout->active[FSI_FIELD_PHS]) fields[n++] = (FsiVtuField){"p_hs", 1, nf->p_hs};
-    PetscCall(FsiVtuSeriesWrite(&run->vtu, run->prob->mesh, run->t, n, fields));
+    FsiVtuField cells[3] = {
+      {"D_mu", 1, run->zone_cellfield[0]},
+      {"D_v", 1, run->zone_cellfield[1]},
+      {"R_s", 1, run->zone_cellfield[2]}
+    };
+    PetscCall(FsiVtuSeriesWrite(&run->vtu, run->prob->mesh, run->t, 0, NULL, n, fields, run->zone_detected ? 3 : 0, cells));
   }
   PetscCall(FsiGatherRestore(&run->gather, &u));
   PetscCall(FsiGatherRestore(&run->gather_old, &uo));
   run->snapshots++;
   PetscCall(PetscTime(&t1));
   run->prob->timers.output += t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+/* ---------- time averages, solidification zone, rupture ---------- */
+static PetscErrorCode UpdateAverages(FsiRun run)
+{
+  const FsiMesh mesh = run->prob->mesh;
+
+  PetscFunctionBeginUser;
+  if (!run->prob->layout->active[FSI_FIELD_V]) PetscFunctionReturn(0);
+  PetscCall(FsiProblemCellAverages(run->prob, run->cell_mu_bar, run->cell_speed_bar, &run->space_mu, &run->space_mu_bar));
+  if (run->rank) PetscFunctionReturn(0);
+  /* nodal values for the VTU output: the mean of the node's fluid cells */
+  PetscCall(PetscArrayzero(run->node_mu_bar, mesh->nnodes));
+  PetscCall(PetscArrayzero(run->node_speed_bar, mesh->nnodes));
+  for (PetscInt n = 0; n < mesh->nnodes; n++) {
+    PetscInt cnt = 0;
+    for (PetscInt j = mesh->node_cell_offset[n]; j < mesh->node_cell_offset[n + 1]; j++) {
+      PetscInt c = mesh->node_cells[j];
+      if (mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+      run->node_mu_bar[n] += run->cell_mu_bar[c];
+      run->node_speed_bar[n] += run->cell_speed_bar[c];
+      cnt++;
+    }
+    if (cnt) {
+      run->node_mu_bar[n] /= cnt;
+      run->node_speed_bar[n] /= cnt;
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode DetectZone(FsiRun run)
+{
+  FsiZone *z = &run->zone;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiZoneDetect(run->prob->mesh, run->prob->layout->roles, run->cell_mu_bar, run->cell_speed_bar, &run->zp, z));
+  run->zone_detected = PETSC_TRUE;
+  run->zone_time     = run->t;
+  PetscCall(PetscPrintf(run->comm, "zone at t0 = %g s (mu_th %g Pa s, v_th %g m/s): |D_mu| %.3e m^2, |D_v| %.3e m^2, |D_mu and D_v| %.3e m^2 in %d components; R_s %d cells, area %.3e m^2, centroid (%.5f, %.5f) m, |Gamma_1| %d and |Gamma_2| %d edges\n", (double)run->t, (double)run->zp.mu_th,
+                        (double)run->zp.v_th, (double)z->area_dmu, (double)z->area_dv, (double)z->area_both, (int)z->ncomponents, (int)z->ncells, (double)z->area, (double)z->centroid[0], (double)z->centroid[1], (int)z->ngamma1, (int)z->ngamma2));
+  if (run->rank) PetscFunctionReturn(0);
+  const FsiMesh mesh = run->prob->mesh;
+  for (int k = 0; k < 3; k++) PetscCall(PetscMalloc1(mesh->ncells, &run->zone_cellfield[k]));
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    run->zone_cellfield[0][c] = z->in_dmu[c];
+    run->zone_cellfield[1][c] = z->in_dv[c];
+    run->zone_cellfield[2][c] = z->in_zone[c];
+  }
+  if (z->ncells > 0 && z->ngamma2 > 0) {
+    char path[PETSC_MAX_PATH_LEN];
+    PetscCall(FsiRuptureCreate(run->prob, z, run->zp.E, run->zp.nu, &run->rupture));
+    PetscCall(PetscCalloc3(2 * mesh->nnodes, &run->zone_u, 2 * mesh->nnodes, &run->zone_u_mean, mesh->nnodes, &run->zone_smax));
+    PetscCall(FsiVtuSeriesCreate(run->c.output_dir, "rupture", &run->zone_vtu));
+    PetscCall(PetscSNPrintf(path, sizeof path, "%s/rupture.csv", run->c.output_dir));
+    run->rupture_csv = fopen(path, "w");
+    PetscCheck(run->rupture_csv, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+    fprintf(run->rupture_csv, "step,t,u_mean_zone,u_mean_gamma1,u_mean_gamma2,force_gamma1_x,force_gamma1_y,force_gamma1,smax_mean_gamma1,smax_max_zone,area,len_gamma1,len_gamma2\n");
+  } else if (z->ncells > 0) PetscCall(PetscPrintf(PETSC_COMM_SELF, "stenofsi: the zone does not touch the wall (no Gamma_2): no rupture solve\n"));
+  PetscFunctionReturn(0);
+}
+
+static void Peak(PetscReal value, PetscReal *peak, PetscReal t, PetscReal *when)
+{
+  if (value > *peak) {
+    *peak = value;
+    *when = t;
+  }
+}
+
+static PetscErrorCode RuptureStep(FsiRun run, PetscInt step)
+{
+  const PetscScalar *u, *uo;
+  FsiRuptureResult  *r = &run->rupture_last, *pk = &run->rupture_peak;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiGatherDo(&run->gather, run->U, &u));
+  PetscCall(FsiGatherDo(&run->gather_old, run->prob->U_old, &uo));
+  if (run->rank == 0 && run->rupture) {
+    PetscCall(FsiRuptureSolve(run->rupture, u, uo, r));
+    run->rupture_solves++;
+    fprintf(run->rupture_csv, "%d,%.10g,%.8e,%.8e,%.8e,%.8e,%.8e,%.8e,%.8e,%.8e,%.8e,%.8e,%.8e\n", (int)step, (double)run->t, (double)r->u_mean_zone, (double)r->u_mean_gamma1, (double)r->u_mean_gamma2, (double)r->force_gamma1[0], (double)r->force_gamma1[1], (double)r->force_gamma1_norm,
+            (double)r->smax_mean_gamma1, (double)r->smax_max_zone, (double)r->area, (double)r->len_gamma1, (double)r->len_gamma2);
+    fflush(run->rupture_csv);
+    Peak(r->u_mean_zone, &pk->u_mean_zone, run->t, &run->rupture_peak_time[0]);
+    Peak(r->u_mean_gamma1, &pk->u_mean_gamma1, run->t, &run->rupture_peak_time[1]);
+    Peak(r->u_mean_gamma2, &pk->u_mean_gamma2, run->t, &run->rupture_peak_time[2]);
+    Peak(r->force_gamma1_norm, &pk->force_gamma1_norm, run->t, &run->rupture_peak_time[3]);
+    Peak(r->smax_mean_gamma1, &pk->smax_mean_gamma1, run->t, &run->rupture_peak_time[4]);
+    Peak(r->smax_max_zone, &pk->smax_max_zone, run->t, &run->rupture_peak_time[5]);
+  }
+  PetscCall(FsiGatherRestore(&run->gather, &u));
+  PetscCall(FsiGatherRestore(&run->gather_old, &uo));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteZoneSnapshot(FsiRun run)
+{
+  PetscFunctionBeginUser;
+  if (run->rank || !run->rupture) PetscFunctionReturn(0);
+  PetscCall(FsiRuptureNodalFields(run->rupture, run->zone_u, run->zone_u_mean, run->zone_smax));
+  FsiVtuField fields[3] = {
+    {"displacement", 2, run->zone_u},
+    {"mean_displacement", 2, run->zone_u_mean},
+    {"max_shear_stress", 1, run->zone_smax}
+  };
+  PetscCall(FsiVtuSeriesWrite(&run->zone_vtu, run->prob->mesh, run->t, run->zone.ncells, run->zone.cells, 3, fields, 0, NULL));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteZoneSummary(FsiRun run, FsiJson *j)
+{
+  const FsiZone *z = &run->zone;
+
+  PetscFunctionBeginUser;
+  if (!run->zone_detected) PetscFunctionReturn(0);
+  PetscCall(FsiJsonBeginObject(j, "zone"));
+  PetscCall(FsiJsonReal(j, "t0", run->zone_time));
+  PetscCall(FsiJsonReal(j, "mu_th", run->zp.mu_th));
+  PetscCall(FsiJsonReal(j, "v_th", run->zp.v_th));
+  PetscCall(FsiJsonReal(j, "area_D_mu", z->area_dmu));
+  PetscCall(FsiJsonReal(j, "area_D_v", z->area_dv));
+  PetscCall(FsiJsonReal(j, "area_D_mu_and_D_v", z->area_both));
+  PetscCall(FsiJsonReal(j, "area", z->area));
+  PetscCall(FsiJsonBeginArray(j, "centroid"));
+  PetscCall(FsiJsonReal(j, NULL, z->centroid[0]));
+  PetscCall(FsiJsonReal(j, NULL, z->centroid[1]));
+  PetscCall(FsiJsonEndArray(j));
+  PetscCall(FsiJsonInt(j, "cells", z->ncells));
+  PetscCall(FsiJsonInt(j, "gamma1_edges", z->ngamma1));
+  PetscCall(FsiJsonInt(j, "gamma2_edges", z->ngamma2));
+  PetscCall(FsiJsonBeginArray(j, "components"));
+  for (PetscInt k = 0; k < z->ncomponents; k++) {
+    const FsiZoneComponent *cp = &z->components[k];
+    PetscCall(FsiJsonBeginObject(j, NULL));
+    PetscCall(FsiJsonReal(j, "area", cp->area));
+    PetscCall(FsiJsonBeginArray(j, "centroid"));
+    PetscCall(FsiJsonReal(j, NULL, cp->centroid[0]));
+    PetscCall(FsiJsonReal(j, NULL, cp->centroid[1]));
+    PetscCall(FsiJsonEndArray(j));
+    PetscCall(FsiJsonBeginArray(j, "bbox"));
+    for (int i = 0; i < 4; i++) PetscCall(FsiJsonReal(j, NULL, cp->bbox[i]));
+    PetscCall(FsiJsonEndArray(j));
+    PetscCall(FsiJsonInt(j, "cells", cp->ncells));
+    PetscCall(FsiJsonBool(j, "kept", cp->kept));
+    PetscCall(FsiJsonEndObject(j));
+  }
+  PetscCall(FsiJsonEndArray(j));
+  PetscCall(FsiJsonEndObject(j));
+  PetscCall(FsiJsonBeginObject(j, "rupture"));
+  PetscCall(FsiJsonInt(j, "solves", run->rupture_solves));
+  if (run->rupture_solves) {
+    const FsiRuptureResult *pk    = &run->rupture_peak;
+    const char             *names[6] = {"u_mean_zone", "u_mean_gamma1", "u_mean_gamma2", "force_gamma1", "smax_mean_gamma1", "smax_max_zone"};
+    const PetscReal         vals[6]  = {pk->u_mean_zone, pk->u_mean_gamma1, pk->u_mean_gamma2, pk->force_gamma1_norm, pk->smax_mean_gamma1, pk->smax_max_zone};
+    PetscCall(FsiJsonReal(j, "E", run->zp.E));
+    PetscCall(FsiJsonReal(j, "nu", run->zp.nu));
+    for (int k = 0; k < 6; k++) {
+      PetscCall(FsiJsonBeginObject(j, names[k]));
+      PetscCall(FsiJsonReal(j, "peak", vals[k]));
+      PetscCall(FsiJsonReal(j, "time", run->rupture_peak_time[k]));
+      PetscCall(FsiJsonEndObject(j));
+    }
+  }
+  PetscCall(FsiJsonEndObject(j));
   PetscFunctionReturn(0);
 }
 
@@ -318,6 +516,7 @@ static PetscErrorCode WriteSummary(FsiRun run)
     PetscCall(FsiJsonEndObject(&j));
   }
   PetscCall(FsiJsonEndObject(&j));
+  PetscCall(WriteZoneSummary(run, &j));
   if (run->prob->layout->active[FSI_FIELD_V]) {
     PetscCall(FsiJsonBeginObject(&j, "max_speed"));
     PetscCall(FsiJsonReal(&j, "value", run->max_speed));
@@ -370,6 +569,7 @@ PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
   PetscCall(PetscMemzero(&st, sizeof st));
   if (!c->steady) {
     PetscCall(FsiProblemSetStep(prob, run->U_old, 0, c->dt));
+    PetscCall(UpdateAverages(run));
     PetscCall(Measure(run));
     PetscCall(WriteSeriesRow(run, 0, 0, &st, 0));
     PetscCall(WriteSnapshot(run));
@@ -411,15 +611,22 @@ PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
     }
     run->coupling_total += st.coupling_iterations;
     run->coupling_max = PetscMax(run->coupling_max, st.coupling_iterations);
+    if (run->prob->layout->active[FSI_FIELD_V]) PetscCall(FsiProblemAcceptStep(run->prob, run->U));
     run->t = t_new;
     run->steps++;
     run->newton_total += st.newton_iterations;
     run->newton_max = PetscMax(run->newton_max, st.newton_iterations);
     run->factorizations += st.factorizations;
+    PetscCall(UpdateAverages(run));
     PetscCall(Measure(run));
+    if (run->zp.enabled && !run->zone_detected && t_new >= run->zp.t0 - 0.5 * dt) PetscCall(DetectZone(run));
+    if (run->zone_detected && run->rupture) PetscCall(RuptureStep(run, step));
     PetscCall(PetscTime(&t1));
     PetscCall(WriteSeriesRow(run, step, dt, &st, t1 - t0));
-    if (c->steady || SnapshotDue(c, step, nsteps, t_new, dt)) PetscCall(WriteSnapshot(run));
+    if (c->steady || SnapshotDue(c, step, nsteps, t_new, dt)) {
+      PetscCall(WriteSnapshot(run));
+      if (run->rupture) PetscCall(WriteZoneSnapshot(run));
+    }
     PetscCall(VecCopy(run->U, run->U_old));
     if (!c->quiet && run->rank == 0) {
       char            eta[32], el[32];
@@ -433,6 +640,8 @@ PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
   }
   if (run->series) fclose(run->series);
   run->series = NULL;
+  if (run->rupture_csv) fclose(run->rupture_csv);
+  run->rupture_csv = NULL;
   PetscCall(WriteSummary(run));
   *status = run->failed ? 1 : 0;
   PetscFunctionReturn(0);
@@ -444,6 +653,13 @@ PetscErrorCode FsiRunDestroy(FsiRun *run)
   if (!*run) PetscFunctionReturn(0);
   FsiRun r = *run;
   if (r->series) fclose(r->series);
+  if (r->rupture_csv) fclose(r->rupture_csv);
+  PetscCall(FsiRuptureDestroy(&r->rupture));
+  if (r->zone_detected) PetscCall(FsiZoneDestroy(&r->zone));
+  for (int k = 0; k < 3; k++) PetscCall(PetscFree(r->zone_cellfield[k]));
+  PetscCall(PetscFree3(r->zone_u, r->zone_u_mean, r->zone_smax));
+  PetscCall(FsiVtuSeriesDestroy(&r->zone_vtu));
+  PetscCall(PetscFree4(r->cell_mu_bar, r->cell_speed_bar, r->node_mu_bar, r->node_speed_bar));
   PetscCall(FsiSchemeDestroy(&r->scheme));
   PetscCall(FsiGatherDestroy(&r->gather));
   PetscCall(FsiGatherDestroy(&r->gather_old));

@@ -3,9 +3,9 @@
  *    square is reproduced exactly, with p_hs at its rest value (paper law, neo-Hookean:
  *    with the small pressure penalty, which fixes the constant pressure mode that an
  *    all-Dirichlet incompressible problem leaves free; SVK without);
- *  - a gravity-loaded cantilever (large deflection, full Newton steps: -newton_linesearch
- *    none, since the residual norm first grows by orders of magnitude on the way to the bent
- *    state and a line search on it stalls): Newton converges quadratically; the
+ *  - a gravity-loaded cantilever (large deflection; the default globalisation takes full
+ *    Newton steps, since the residual norm first grows by orders of magnitude on the way to
+ *    the bent state and a line search on it stalls): Newton converges quadratically; the
  *    incompressible wall keeps its area exactly (the constant is a pressure test function:
  *    int (J - 1) = 0 to round-off), and J = 1 pointwise up to the discretisation error of
  *    the mixed P2/P1 constraint, which falls with the mesh size (mean |J - 1| at h/2 below
@@ -100,9 +100,7 @@ static PetscErrorCode Cantilever(FsiSolidLaw law, PetscInt ncross, PetscReal *me
   PetscCall(FsiProblemInitialState(prob, U0));
   {
     FsiScheme scheme;
-    PetscCall(PetscOptionsSetValue(NULL, "-newton_linesearch", "none"));
     PetscCall(FsiSchemeCreate(prob, "monolithic", &scheme));
-    PetscCall(PetscOptionsClearValue(NULL, "-newton_linesearch"));
     PetscCall(FsiSchemeStep(scheme, U0, U, 0, 1, st));
     PetscCall(FsiSchemeDestroy(&scheme));
   }

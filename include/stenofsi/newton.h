@@ -22,6 +22,7 @@ typedef struct {
   PetscReal fnorm0, fnorm, tolerance; /* scaled max norms */
   PetscBool converged;
   PetscBool initial_inadmissible; /* the initial guess itself was inadmissible */
+  PetscBool fallback;             /* auto globalisation: full steps failed, the line search ran */
   char      reason[256];
   PetscInt  nhistory;              /* scaled max norms of every residual evaluation, in order */
   PetscReal history[64];

@@ -23,8 +23,9 @@ typedef struct {
 } FsiVtuSeries;
 
 PetscErrorCode FsiVtuSeriesCreate(const char *dir, const char *basename, FsiVtuSeries *s);
-/* Write one snapshot (point fields and a cell field "region") and update the .pvd index. */
-PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, PetscInt nfields, const FsiVtuField *fields);
+/* Write one snapshot (point fields, cell fields and a cell field "region") of the given
+ * cells (all when cells is NULL) and update the .pvd index. */
+PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, PetscInt ncells, const PetscInt *cells, PetscInt nfields, const FsiVtuField *fields, PetscInt ncell_fields, const FsiVtuField *cell_fields);
 PetscErrorCode FsiVtuSeriesDestroy(FsiVtuSeries *s);
 /* Write a single VTU file for a subset of cells (cells[ncells], or all when cells is NULL). */
 PetscErrorCode FsiVtuWrite(const char *path, FsiMesh mesh, PetscInt ncells, const PetscInt *cells, PetscInt nfields, const FsiVtuField *fields, PetscInt ncell_fields, const FsiVtuField *cell_fields);

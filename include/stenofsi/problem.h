@@ -14,6 +14,7 @@
 #include <stenofsi/fluid.h>
 #include <stenofsi/wall.h>
 #include <stenofsi/ale.h>
+#include <stenofsi/history.h>
 #include <petscmat.h>
 
 typedef enum { FSI_WAVEFORM_PAPER = 0, FSI_WAVEFORM_CONSTANT = 1, FSI_WAVEFORM_RAMP = 2 } FsiWaveform;
@@ -93,6 +94,8 @@ struct _n_FsiProblem {
   Vec       mesh_velocity_loc; /* xi slots: the mesh velocity w */
   Vec       convection_loc;    /* v slots: the convecting velocity */
   PetscReal *mu_point;         /* [ncells][nq] viscosity coefficient when viscosity_lagged */
+  PetscReal *mu_hat_point;     /* [ncells][nq] mu_hat of the step (modified Carreau) */
+  FsiHistory history;          /* per-point history and time averages (history.h) */
   PetscReal *ale_cell_factor;  /* [ncells] */
 
   /* the Jacobian's coordinate pattern (assemble.c), shared by every matrix of the problem */
@@ -147,8 +150,20 @@ PetscErrorCode FsiProblemSetGivenFields(FsiProblem prob, Vec geometry, Vec mesh_
  * ([ncells][nq], other entries untouched): the shear rate lagged viscosities use. */
 PetscErrorCode FsiProblemLaggedShearRate(FsiProblem prob, Vec U, PetscReal *gamma2);
 
+/* The viscosity coefficient of the step from the previous state U_old at every quadrature
+ * point: the viscosity law at the shear rate of U_old (the partitioned scheme's mu^n), or
+ * the modified Carreau law of the history at t_new.  *mu_inf_min: the smallest shifted
+ * mu_inf,k (modified Carreau; the model breaks down when it reaches 0). */
+PetscErrorCode FsiProblemUpdateLaggedViscosity(FsiProblem prob, Vec U_old, PetscReal t_new, PetscReal *mu_inf_min);
+/* Record the accepted state U of the step in the history (viscosity and speed per point). */
+PetscErrorCode FsiProblemAcceptStep(FsiProblem prob, Vec U);
+/* Cell means of the running time averages of viscosity and speed ([ncells], every rank;
+ * zero outside the fluid), and the space averages over the fluid of the current
+ * viscosity (of the last accepted step) and of the time-average viscosity. */
+PetscErrorCode FsiProblemCellAverages(FsiProblem prob, PetscReal *mu_bar, PetscReal *speed_bar, PetscReal *space_mu, PetscReal *space_mu_bar);
 /* The lagged viscosity at a point of cell `cell` whose nearest quadrature point is q, from
- * the previous state's shear rate there (the partitioned scheme's mu^n). */
+ * the previous state's shear rate there (the partitioned scheme's mu^n, or the modified
+ * Carreau law with that point's mu_hat). */
 PetscErrorCode FsiProblemLaggedViscosityAt(FsiProblem prob, PetscInt cell, PetscInt q, PetscReal gamma2_old, PetscReal *mu);
 
 /* Post-processing on full arrays (a state gathered in global numbering): the fluid

@@ -850,9 +850,112 @@ PetscErrorCode FsiProblemLaggedShearRate(FsiProblem prob, Vec U, PetscReal *gamm
 PetscErrorCode FsiProblemLaggedViscosityAt(FsiProblem prob, PetscInt cell, PetscInt q, PetscReal gamma2_old, PetscReal *mu)
 {
   PetscFunctionBeginUser;
-  (void)cell;
-  (void)q;
-  FsiViscosityEval(&prob->visc, gamma2_old, mu, NULL);
+  if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU) {
+    PetscReal mu_inf_k;
+    FsiModifiedCarreau(&prob->visc, prob->t, prob->mu_hat_point[cell * prob->tab.q.n + q], gamma2_old, mu, &mu_inf_k);
+  } else FsiViscosityEval(&prob->visc, gamma2_old, mu, NULL);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemUpdateLaggedViscosity(FsiProblem prob, Vec U_old, PetscReal t_new, PetscReal *mu_inf_min)
+{
+  const PetscInt nq  = prob->tab.q.n;
+  PetscReal      low = PETSC_MAX_REAL;
+  PetscReal     *gamma2;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(prob->mesh->ncells * nq, &gamma2));
+  PetscCall(FsiProblemLaggedShearRate(prob, U_old, gamma2));
+  for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
+    if (prob->part.cell_owner[c] != prob->part.rank || prob->mesh->regions[prob->mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    for (PetscInt q = 0; q < nq; q++) {
+      const PetscInt i = c * nq + q;
+      if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU) {
+        PetscReal mu_inf_k;
+        prob->mu_hat_point[i] = FsiHistoryMuHat(prob->history, &prob->visc, i);
+        FsiModifiedCarreau(&prob->visc, t_new, prob->mu_hat_point[i], gamma2[i], &prob->mu_point[i], &mu_inf_k);
+        low = PetscMin(low, mu_inf_k);
+      } else FsiViscosityEval(&prob->visc, gamma2[i], &prob->mu_point[i], NULL);
+    }
+  }
+  PetscCall(PetscFree(gamma2));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPIU_REAL, MPIU_MIN, prob->comm));
+  if (mu_inf_min) *mu_inf_min = low;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemAcceptStep(FsiProblem prob, Vec U)
+{
+  const PetscInt nq = prob->tab.q.n, np = prob->mesh->ncells * nq;
+  LocalArrays    la;
+  PetscReal     *mu, *speed;
+  FsiFluidParams saved = prob->fluid;
+  Vec            geo = prob->geometry_loc, w = prob->mesh_velocity_loc, conv = prob->convection_loc;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc2(np, &mu, np, &speed));
+  prob->geometry_loc = prob->mesh_velocity_loc = prob->convection_loc = NULL;
+  prob->fluid.steady = PETSC_TRUE;
+  PetscCall(GetLocalArrays(prob, U, &la));
+  for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
+    CellData cd;
+    if (prob->part.cell_owner[c] != prob->part.rank || prob->mesh->regions[prob->mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    GatherCell(prob, &la, c, &cd);
+    for (PetscInt q = 0; q < nq; q++) {
+      PointBasis    pb;
+      FsiFluidPoint pt;
+      FsiFluidState st;
+      PetscCheck(EvalBasis(prob, &cd, q, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell");
+      PetscCall(FluidPoint(prob, &cd, prob->mu_point[c * nq + q], &pb, &pt));
+      PetscCheck(FsiFluidSetup(&prob->fluid, &pt, &st), PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted cell in an accepted state");
+      /* the viscosity of the step: the coefficient used (lagged laws) or mu(gamma(v^k)) */
+      mu[c * nq + q]    = st.mu;
+      speed[c * nq + q] = PetscSqrtReal(pt.v[0] * pt.v[0] + pt.v[1] * pt.v[1]);
+    }
+  }
+  PetscCall(RestoreLocalArrays(prob, &la));
+  prob->fluid             = saved;
+  prob->geometry_loc      = geo;
+  prob->mesh_velocity_loc = w;
+  prob->convection_loc    = conv;
+  PetscCall(FsiHistoryPush(prob->history, mu, speed));
+  PetscCall(PetscFree2(mu, speed));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiProblemCellAverages(FsiProblem prob, PetscReal *mu_bar, PetscReal *speed_bar, PetscReal *space_mu, PetscReal *space_mu_bar)
+{
+  const PetscInt nq = prob->tab.q.n;
+  const FsiMesh  mesh = prob->mesh;
+  PetscReal      sums[3] = {0, 0, 0}; /* area, int mu_k, int mu_bar */
+
+  PetscFunctionBeginUser;
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    mu_bar[c] = speed_bar[c] = 0;
+    if (prob->part.cell_owner[c] != prob->part.rank || mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    PetscReal xe[6][2], area = 0;
+    for (PetscInt a = 0; a < 6; a++)
+      for (int i = 0; i < 2; i++) xe[a][i] = mesh->x[2 * mesh->cells[6 * c + a] + i];
+    for (PetscInt q = 0; q < nq; q++) {
+      PetscReal       Jac[2][2], det;
+      const PetscInt  i = c * nq + q;
+      FsiElementMap((const PetscReal(*)[2])xe, (const PetscReal(*)[2])prob->tab.dN2[q], Jac, &det, NULL);
+      const PetscReal w = prob->tab.q.w[q] * det;
+      area += w;
+      mu_bar[c] += w * FsiHistoryMeanViscosity(prob->history, i);
+      speed_bar[c] += w * FsiHistoryMeanSpeed(prob->history, i);
+      sums[1] += w * prob->history->recent[i * prob->history->window + prob->history->head];
+    }
+    sums[0] += area;
+    sums[2] += mu_bar[c];
+    mu_bar[c] /= area;
+    speed_bar[c] /= area;
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mu_bar, mesh->ncells, MPIU_REAL, MPIU_SUM, prob->comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, speed_bar, mesh->ncells, MPIU_REAL, MPIU_SUM, prob->comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPIU_REAL, MPIU_SUM, prob->comm));
+  *space_mu     = sums[0] > 0 ? sums[1] / sums[0] : 0;
+  *space_mu_bar = sums[0] > 0 ? sums[2] / sums[0] : 0;
   PetscFunctionReturn(0);
 }
 

@@ -207,6 +207,15 @@ PetscErrorCode FsiProblemSetUp(FsiProblem prob)
     FsiViscosityEval(&prob->visc, 0, &mu_rest, NULL);
     for (PetscInt i = 0; i < mesh->ncells * prob->tab.q.n; i++) prob->mu_point[i] = mu_rest;
   }
+  PetscCall(PetscCalloc1(mesh->ncells * prob->tab.q.n, &prob->mu_hat_point));
+  {
+    PetscReal mu_rest;
+    FsiViscosityEval(&prob->visc, 0, &mu_rest, NULL);
+    /* the window of past viscosities matters to the modified Carreau law only */
+    PetscCall(FsiHistoryCreate(mesh->ncells * prob->tab.q.n, prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU ? prob->visc.window : 1, mu_rest, &prob->history));
+  }
+  /* the modified Carreau law is a coefficient of each step, from the previous state */
+  if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU) prob->fluid.viscosity_lagged = PETSC_TRUE;
   PetscCall(PetscMalloc1(mesh->ncells, &prob->ale_cell_factor));
   for (PetscInt c = 0; c < mesh->ncells; c++) {
     PetscReal h = 0;
@@ -240,6 +249,8 @@ PetscErrorCode FsiProblemDestroy(FsiProblem *prob)
   PetscCall(VecDestroy(&p->mesh_velocity_loc));
   PetscCall(VecDestroy(&p->convection_loc));
   PetscCall(PetscFree(p->mu_point));
+  PetscCall(PetscFree(p->mu_hat_point));
+  PetscCall(FsiHistoryDestroy(&p->history));
   PetscCall(PetscFree(p->coo_cell_offset));
   PetscCall(PetscFree(p->coo_i));
   PetscCall(PetscFree(p->coo_j));

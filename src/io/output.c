@@ -181,7 +181,7 @@ static PetscErrorCode WritePvd(FsiVtuSeries *s)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, PetscInt nfields, const FsiVtuField *fields)
+PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, PetscInt ncells, const PetscInt *cells, PetscInt nfields, const FsiVtuField *fields, PetscInt ncell_fields, const FsiVtuField *cell_fields)
 {
   char path[PETSC_MAX_PATH_LEN];
 
@@ -207,7 +207,7 @@ PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, Pet
   PetscCall(PetscSNPrintf(s->files[s->n], FSI_NAME_LEN, "%s_%06d.vtu", s->basename, (int)s->n));
   s->times[s->n] = t;
   PetscCall(PetscSNPrintf(path, sizeof path, "%s/%s", s->dir, s->files[s->n]));
-  PetscCall(FsiVtuWrite(path, mesh, 0, NULL, nfields, fields, 0, NULL));
+  PetscCall(FsiVtuWrite(path, mesh, ncells, cells, nfields, fields, ncell_fields, cell_fields));
   s->n++;
   PetscCall(WritePvd(s));
   PetscFunctionReturn(0);

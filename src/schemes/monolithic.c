@@ -51,6 +51,16 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U_old, Vec U, PetscReal t_
   prob->mask = (FsiAssemblyMask){PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE};
   PetscCall(FsiProblemSetStep(prob, U_old, t_new, dt));
   PetscCall(VecCopy(U_old, U)); /* the previous state is the initial guess */
+  if (prob->fluid.viscosity_lagged) {
+    /* the modified Carreau law: a coefficient of the step, from the previous state */
+    PetscReal mu_inf_min;
+    PetscCall(FsiProblemUpdateLaggedViscosity(prob, U_old, t_new, &mu_inf_min));
+    if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU && !(mu_inf_min > 0)) {
+      st->converged = PETSC_FALSE;
+      PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "the modified Carreau model breaks down at t = %.6g s: mu_inf,k = %.4g Pa s <= 0 (the model is not defined past this time)", (double)t_new, (double)mu_inf_min));
+      PetscFunctionReturn(0);
+    }
+  }
   const PetscReal t_old = t_new - dt;
   /* extrapolate only when U_old is the state the last converged step produced */
   const PetscBool extrapolate = (PetscBool)(m->predictor == PREDICTOR_LINEAR && m->have_prev && !prob->steady && PetscAbsReal(t_old - m->t_solved) <= 1e-9 * dt);

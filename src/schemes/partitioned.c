@@ -40,7 +40,6 @@ typedef struct {
   Vec       uscale, fscale;
   Mat       J_full; /* the blocks' shared workspace */
   PetscReal scaled_dt;
-  PetscReal *gamma2;
   PetscInt   nkin;
   PetscInt  *kin_v, *kin_xi; /* owned interface (v, xi) dof pairs */
 } Partitioned;
@@ -111,7 +110,6 @@ static PetscErrorCode PartitionedSetUp(FsiScheme s)
   PetscCall(VecDuplicate(m->G, &m->F));
   PetscCall(VecDuplicate(m->G, &m->uscale));
   PetscCall(VecDuplicate(m->G, &m->fscale));
-  PetscCall(PetscMalloc1(prob->mesh->ncells * prob->tab.q.n, &m->gamma2));
   /* the kinematic rows give the interface (v, xi) pairs */
   PetscCall(PetscMalloc2(L->nstrong + 1, &m->kin_v, L->nstrong + 1, &m->kin_xi));
   for (PetscInt k = 0; k < L->nstrong; k++)
@@ -121,20 +119,6 @@ static PetscErrorCode PartitionedSetUp(FsiScheme s)
       m->nkin++;
     }
   m->scaled_dt = -1;
-  PetscFunctionReturn(0);
-}
-
-/* mu^n at every quadrature point: the viscosity law at the shear rate of v^n. */
-static PetscErrorCode LaggedViscosity(FsiProblem prob, Partitioned *m, Vec U_old)
-{
-  const PetscInt nq = prob->tab.q.n;
-
-  PetscFunctionBeginUser;
-  PetscCall(FsiProblemLaggedShearRate(prob, U_old, m->gamma2));
-  for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
-    if (prob->part.cell_owner[c] != prob->part.rank || prob->mesh->regions[prob->mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
-    for (PetscInt q = 0; q < nq; q++) PetscCall(FsiProblemLaggedViscosityAt(prob, c, q, m->gamma2[c * nq + q], &prob->mu_point[c * nq + q]));
-  }
   PetscFunctionReturn(0);
 }
 
@@ -209,7 +193,14 @@ static PetscErrorCode PartitionedStep(FsiScheme s, Vec U_old, Vec U, PetscReal t
     PetscCall(FsiBlockSetScaling(m->ale, m->uscale, m->fscale));
     m->scaled_dt = dt;
   }
-  PetscCall(LaggedViscosity(prob, m, U_old));
+  {
+    PetscReal mu_inf_min;
+    PetscCall(FsiProblemUpdateLaggedViscosity(prob, U_old, t_new, &mu_inf_min));
+    if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU && !(mu_inf_min > 0)) {
+      PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "the modified Carreau model breaks down at t = %.6g s: mu_inf,k = %.4g Pa s <= 0 (the model is not defined past this time)", (double)t_new, (double)mu_inf_min));
+      PetscFunctionReturn(0);
+    }
+  }
   /* the first pass: the fluid on the previous domain, with the previous mesh velocity */
   PetscCall(VecCopy(U_old, m->G));
   PetscCall(VecCopy(m->W_old, m->W));
@@ -299,7 +290,6 @@ static PetscErrorCode PartitionedDestroy(FsiScheme s)
   PetscCall(VecDestroy(&m->xg_old));
   PetscCall(VecDestroy(&m->uscale));
   PetscCall(VecDestroy(&m->fscale));
-  PetscCall(PetscFree(m->gamma2));
   PetscCall(PetscFree2(m->kin_v, m->kin_xi));
   PetscCall(PetscFree(s->data));
   PetscFunctionReturn(0);

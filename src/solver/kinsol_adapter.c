@@ -50,7 +50,7 @@ struct _n_FsiNewton {
   PetscReal       rtol, atol, scsteptol;
   PetscInt        max_it, max_setup_calls;
   PetscBool       monitor, reuse_factorization;
-  PetscInt        strategy; /* KIN_LINESEARCH or KIN_NONE */
+  PetscInt        globalization; /* 0 auto, 1 backtrack, 2 none */
   PetscInt        factorizations;
   PetscErrorCode  callback_error;
   char            last_message[256];
@@ -299,7 +299,7 @@ PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidual
   nt->scsteptol       = 1e-14;
   nt->max_it          = 20;
   nt->max_setup_calls = 1;
-  nt->strategy        = KIN_LINESEARCH;
+  nt->globalization   = 0;
   nt->gmres_maxl      = 10;
   nt->gmres_eta       = 1e-6;
   PetscCheck(SUNContext_Create((void *)&nt->comm, &nt->sunctx) == 0, comm, PETSC_ERR_LIB, "SUNContext_Create failed");
@@ -372,10 +372,9 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
     PetscCall(PetscOptionsReal("-gmres_eta", "gmres: relative tolerance of each linear solve (constant forcing term) [-]", NULL, nt->gmres_eta, &nt->gmres_eta, NULL));
   }
   {
-    static const char *const globalizations[] = {"backtrack", "none", "Globalization", "", NULL};
-    PetscInt                 g                = nt->strategy == KIN_NONE ? 1 : 0;
-    PetscCall(PetscOptionsEList("-linesearch", "globalisation: backtrack (KINSOL line search on the scaled residual norm) or none (full Newton steps, halved only at an inadmissible state)", NULL, globalizations, 2, globalizations[g], &g, NULL));
-    nt->strategy = g == 1 ? KIN_NONE : KIN_LINESEARCH;
+    static const char *const globalizations[] = {"auto", "backtrack", "none", "Globalization", "", NULL};
+    PetscCall(PetscOptionsEList("-linesearch", "globalisation: auto (full Newton steps, and if they fail KINSOL's line search from the same start), backtrack (the line search only) or none (full steps, halved only at an inadmissible state)", NULL, globalizations, 3,
+                                globalizations[nt->globalization], &nt->globalization, NULL));
   }
   PetscOptionsEnd();
   PetscCheck(nt->rtol > 0 && nt->rtol < 1 && nt->atol >= 0, nt->comm, PETSC_ERR_USER_INPUT, "Newton tolerances must satisfy 0 < rtol < 1, atol >= 0");
@@ -462,24 +461,43 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   KinCall(KINSetNoInitSetup(nt->kmem, reuse ? SUNTRUE : SUNFALSE));
   PetscInt before = nt->factorizations;
   nt->result      = res;
-  int      flag   = KINSol(nt->kmem, nt->nu, (int)nt->strategy, nt->nuscale, nt->nfscale);
-  nt->result      = NULL;
+  int strategy    = nt->globalization == 1 ? KIN_LINESEARCH : KIN_NONE;
+  int flag        = KINSol(nt->kmem, nt->nu, strategy, nt->nuscale, nt->nfscale);
   PetscCheck(!nt->callback_error, nt->comm, PETSC_ERR_LIB, "error inside a Newton callback (PETSc error %d)", (int)nt->callback_error);
   KINGetNumNonlinSolvIters(nt->kmem, &nni);
   KINGetNumFuncEvals(nt->kmem, &nfe);
   KINGetNumJacEvals(nt->kmem, &nje);
   KINGetNumBacktrackOps(nt->kmem, &nbt);
+  if (nt->globalization == 0 && flag < 0) {
+    /* full Newton steps failed: the line search, from the same start */
+    long int nni2 = 0, nfe2 = 0, nje2 = 0, nbt2 = 0;
+    PetscCall(VecCopy(U, nt->u_work));
+    res->nhistory = 0;
+    KinCall(KINSetNoInitSetup(nt->kmem, SUNFALSE));
+    flag = KINSol(nt->kmem, nt->nu, KIN_LINESEARCH, nt->nuscale, nt->nfscale);
+    PetscCheck(!nt->callback_error, nt->comm, PETSC_ERR_LIB, "error inside a Newton callback (PETSc error %d)", (int)nt->callback_error);
+    KINGetNumNonlinSolvIters(nt->kmem, &nni2);
+    KINGetNumFuncEvals(nt->kmem, &nfe2);
+    KINGetNumJacEvals(nt->kmem, &nje2);
+    KINGetNumBacktrackOps(nt->kmem, &nbt2);
+    nni += nni2;
+    nfe += nfe2;
+    nje += nje2;
+    nbt += nbt2;
+    res->fallback = PETSC_TRUE;
+  }
+  nt->result = NULL;
+  res->iterations           = (PetscInt)nni;
+  res->residual_evaluations = (PetscInt)nfe + 1;
+  res->jacobian_evaluations = (PetscInt)nje;
+  res->backtracks           = (PetscInt)nbt;
+  res->factorizations       = nt->factorizations - before;
   if (nt->linear_solver == 1) {
     long int nli = 0;
     KINGetNumLinIters(nt->kmem, &nli);
     res->linear_iterations = (PetscInt)(nli - nt->lin_iters_total);
     nt->lin_iters_total    = nli;
   }
-  res->iterations           = (PetscInt)nni;
-  res->residual_evaluations = (PetscInt)nfe + 1;
-  res->jacobian_evaluations = (PetscInt)nje;
-  res->backtracks           = (PetscInt)nbt;
-  res->factorizations       = nt->factorizations - before;
   /* the final residual: KINSOL's last evaluation is at the returned iterate (an accepted
    * step), and the callback recorded its scaled norm */
   PetscCall(VecDestroy(&F));

@@ -1,0 +1,166 @@
+/* Solidification zone detection.  See zone.h. */
+#include <stenofsi/zone.h>
+#include <stenofsi/layout.h>
+#include <stenofsi/element.h>
+
+PetscErrorCode FsiZoneParamsSetFromOptions(MPI_Comm comm, FsiZoneParams *p)
+{
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, NULL, "Solidification zone and rupture", NULL);
+  PetscCall(PetscOptionsBool("-zone", "detect the solidification zone at -zone_t0 and solve the rupture problem on it afterwards", NULL, p->enabled, &p->enabled, NULL));
+  PetscCall(PetscOptionsReal("-zone_t0", "detection time t0 [s]", NULL, p->t0, &p->t0, NULL));
+  PetscCall(PetscOptionsReal("-zone_mu_th", "viscosity threshold mu_th of D_mu = {mean viscosity > mu_th} [Pa s]", NULL, p->mu_th, &p->mu_th, NULL));
+  PetscCall(PetscOptionsReal("-zone_v_th", "speed threshold v_th of D_v = {mean speed < v_th} [m/s]", NULL, p->v_th, &p->v_th, NULL));
+  PetscCall(PetscOptionsReal("-zone_crest_x", "position of the plaque crest: kept components touch the wall at x > crest_x [m]", NULL, p->crest_x, &p->crest_x, NULL));
+  PetscCall(PetscOptionsBool("-zone_keep_all", "keep every component of D_mu and D_v that touches the wall, not only those downstream of the crest", NULL, p->keep_all, &p->keep_all, NULL));
+  PetscCall(PetscOptionsReal("-rupture_E", "Young's modulus of the solidified blood [Pa]", NULL, p->E, &p->E, NULL));
+  PetscCall(PetscOptionsReal("-rupture_nu", "Poisson ratio of the solidified blood [-]", NULL, p->nu, &p->nu, NULL));
+  PetscOptionsEnd();
+  PetscCheck(p->t0 >= 0 && p->mu_th > 0 && p->v_th > 0, comm, PETSC_ERR_USER_INPUT, "-zone_t0 must be non-negative and -zone_mu_th, -zone_v_th positive");
+  PetscCheck(p->E > 0, comm, PETSC_ERR_USER_INPUT, "-rupture_E must be positive (got %g Pa)", (double)p->E);
+  PetscCheck(p->nu > -1 && p->nu < 0.5, comm, PETSC_ERR_USER_INPUT, "-rupture_nu must lie in (-1, 0.5) (got %g)", (double)p->nu);
+  PetscFunctionReturn(0);
+}
+
+static PetscReal CellArea(FsiMesh mesh, PetscInt c, PetscReal centroid[2])
+{
+  /* straight-sided area and centroid (the zone's figures; curved edges change them little) */
+  const PetscReal *a = &mesh->x[2 * mesh->cells[6 * c]], *b = &mesh->x[2 * mesh->cells[6 * c + 1]], *d = &mesh->x[2 * mesh->cells[6 * c + 2]];
+  if (centroid) {
+    centroid[0] = (a[0] + b[0] + d[0]) / 3;
+    centroid[1] = (a[1] + b[1] + d[1]) / 3;
+  }
+  return 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]));
+}
+
+PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const PetscReal *mu_bar, const PetscReal *speed_bar, const FsiZoneParams *p, FsiZone *z)
+{
+  const PetscInt nc = mesh->ncells;
+  PetscInt      *comp, *stack;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(z, sizeof *z));
+  PetscCall(PetscCalloc3(nc, &z->in_dmu, nc, &z->in_dv, nc, &z->in_zone));
+  PetscCall(PetscMalloc2(nc, &comp, nc, &stack));
+  for (PetscInt c = 0; c < nc; c++) {
+    comp[c] = -1;
+    if (mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
+    const PetscReal area = CellArea(mesh, c, NULL);
+    z->in_dmu[c]         = mu_bar[c] > p->mu_th;
+    z->in_dv[c]          = speed_bar[c] < p->v_th;
+    z->area_dmu += z->in_dmu[c] ? area : 0;
+    z->area_dv += z->in_dv[c] ? area : 0;
+    z->area_both += (z->in_dmu[c] && z->in_dv[c]) ? area : 0;
+  }
+  /* connected components of D_mu and D_v through shared edges */
+  PetscInt ncomp = 0;
+  for (PetscInt c = 0; c < nc; c++) {
+    if (!(z->in_dmu[c] && z->in_dv[c]) || comp[c] >= 0) continue;
+    PetscInt top = 0;
+    stack[top++] = c;
+    comp[c]      = ncomp;
+    while (top) {
+      PetscInt e = stack[--top];
+      for (PetscInt k = 0; k < 3; k++) {
+        PetscInt nb = mesh->cell_neighbors[3 * e + k];
+        if (nb >= 0 && comp[nb] < 0 && z->in_dmu[nb] && z->in_dv[nb]) {
+          comp[nb]     = ncomp;
+          stack[top++] = nb;
+        }
+      }
+    }
+    ncomp++;
+  }
+  z->ncomponents = ncomp;
+  PetscCall(PetscCalloc1(ncomp + 1, &z->components));
+  for (PetscInt k = 0; k < ncomp; k++) {
+    z->components[k].bbox[0] = z->components[k].bbox[2] = PETSC_MAX_REAL;
+    z->components[k].bbox[1] = z->components[k].bbox[3] = -PETSC_MAX_REAL;
+  }
+  for (PetscInt c = 0; c < nc; c++) {
+    if (comp[c] < 0) continue;
+    FsiZoneComponent *cp = &z->components[comp[c]];
+    PetscReal         cen[2], area = CellArea(mesh, c, cen);
+    cp->area += area;
+    cp->centroid[0] += area * cen[0];
+    cp->centroid[1] += area * cen[1];
+    cp->ncells++;
+    for (PetscInt a = 0; a < 6; a++) {
+      PetscInt         n = mesh->cells[6 * c + a];
+      const PetscReal *x = &mesh->x[2 * n];
+      cp->bbox[0]        = PetscMin(cp->bbox[0], x[0]);
+      cp->bbox[1]        = PetscMax(cp->bbox[1], x[0]);
+      cp->bbox[2]        = PetscMin(cp->bbox[2], x[1]);
+      cp->bbox[3]        = PetscMax(cp->bbox[3], x[1]);
+    }
+    /* a component touches the wall through an edge (a vertex alone would leave it free to turn) */
+    for (PetscInt e = 0; e < 3; e++) {
+      PetscInt nb = mesh->cell_neighbors[3 * c + e], en[3];
+      if (nb >= 0 && mesh->regions[mesh->cell_region[nb]].kind == FSI_REGION_FLUID) continue;
+      FsiEdgeNodes(e, en);
+      PetscInt mid = mesh->cells[6 * c + en[2]];
+      if (!(roles[mid] & (FSI_ROLE_INTERFACE | FSI_ROLE_WALL))) continue;
+      if (p->keep_all || mesh->x[2 * mid] > p->crest_x) cp->kept = PETSC_TRUE;
+    }
+  }
+  for (PetscInt k = 0; k < ncomp; k++) {
+    FsiZoneComponent *cp = &z->components[k];
+    cp->centroid[0] /= cp->area;
+    cp->centroid[1] /= cp->area;
+  }
+  /* R_s, its area and centroid */
+  for (PetscInt c = 0; c < nc; c++)
+    if (comp[c] >= 0 && z->components[comp[c]].kept) {
+      PetscReal cen[2], area = CellArea(mesh, c, cen);
+      z->in_zone[c] = 1;
+      z->ncells++;
+      z->area += area;
+      z->centroid[0] += area * cen[0];
+      z->centroid[1] += area * cen[1];
+    }
+  if (z->area > 0) {
+    z->centroid[0] /= z->area;
+    z->centroid[1] /= z->area;
+  }
+  PetscCall(PetscMalloc1(z->ncells + 1, &z->cells));
+  PetscCall(PetscMalloc1(3 * (3 * z->ncells + 1), &z->gamma1));
+  PetscCall(PetscMalloc1(2 * (3 * z->ncells + 1), &z->gamma2));
+  PetscInt n = 0;
+  for (PetscInt c = 0; c < nc; c++) {
+    if (!z->in_zone[c]) continue;
+    z->cells[n++] = c;
+    for (PetscInt e = 0; e < 3; e++) {
+      PetscInt nb = mesh->cell_neighbors[3 * c + e];
+      if (nb >= 0 && z->in_zone[nb]) continue;
+      if (nb >= 0 && mesh->regions[mesh->cell_region[nb]].kind == FSI_REGION_FLUID) {
+        z->gamma1[3 * z->ngamma1 + 0] = c;
+        z->gamma1[3 * z->ngamma1 + 1] = e;
+        z->gamma1[3 * z->ngamma1 + 2] = nb;
+        z->ngamma1++;
+      } else {
+        /* on the wall (a solid neighbour or a rigid wall), unless it is the inlet or outlet */
+        PetscInt en[3];
+        FsiEdgeNodes(e, en);
+        PetscInt mid = mesh->cells[6 * c + en[2]];
+        if (roles[mid] & (FSI_ROLE_INLET | FSI_ROLE_OUTLET)) continue;
+        z->gamma2[2 * z->ngamma2 + 0] = c;
+        z->gamma2[2 * z->ngamma2 + 1] = e;
+        z->ngamma2++;
+      }
+    }
+  }
+  PetscCall(PetscFree2(comp, stack));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiZoneDestroy(FsiZone *z)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree3(z->in_dmu, z->in_dv, z->in_zone));
+  PetscCall(PetscFree(z->components));
+  PetscCall(PetscFree(z->cells));
+  PetscCall(PetscFree(z->gamma1));
+  PetscCall(PetscFree(z->gamma2));
+  PetscCall(PetscMemzero(z, sizeof *z));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""The stiff-case sweep: the wall's stiffness scaled by factors 1, 1e-1, ..., for several dt,
+on the paper case or on Turek-Hron FSI1 (run in time with a ramped inflow), with the
+monolithic scheme and the partitioned scheme (explicit, and implicit with Aitken).
+For each cell: completed or failed (at which step), Newton iterations, coupling passes,
+wall time per step.  Prints a Markdown table.
+
+usage: tools/stiffness_sweep.py [--case paper|turek_hron] [--factors 1,1e-1,...] [--dts 1e-2,1e-3]
+                               [--steps 50] [--mesh-factor 2] [--extend] [--out out/sweep]
+--extend keeps dividing the stiffness by 10 below the last factor while the monolithic
+scheme completes (at every dt), down to 1e-8."""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stenofsi_runs as sr  # noqa: E402
+
+p = argparse.ArgumentParser()
+p.add_argument('--case', default='paper', choices=['paper', 'turek_hron'])
+p.add_argument('--factors', default='1,1e-1,1e-2,1e-3,1e-4')
+p.add_argument('--dts', default='1e-2,1e-3')
+p.add_argument('--steps', type=int, default=50)
+p.add_argument('--mesh-factor', type=float, default=None)
+p.add_argument('--extend', action='store_true')
+p.add_argument('--out', default=os.path.join(sr.ROOT, 'out', 'sweep'))
+a = p.parse_args()
+
+if a.case == 'paper':
+    case = os.path.join(sr.ROOT, 'cases', 'paper.opts')
+    mesh_factor = a.mesh_factor or 2.0
+
+    def stiffness(f):
+        return ['-solid_C0', '%g' % (1.1e6 * f), '-solid_C1', '%g' % (1.0e6 * f), '-solid_C2', '%g' % (1.1e6 * f)]
+    base = []
+else:
+    case = os.path.join(sr.ROOT, 'cases', 'turek_hron_fsi1.opts')
+    mesh_factor = a.mesh_factor or 1.0
+
+    def stiffness(f):
+        return ['-solid_E', '%g' % (1.4e6 * f)]
+    base = ['-mesh', os.path.join(sr.ROOT, 'meshes', 'turek_hron.geo'), '-steady', 'false', '-inlet_waveform', 'ramp', '-inlet_ramp_time', '0.1']
+
+schemes = [('monolithic', ['-scheme', 'monolithic']), ('explicit', ['-scheme', 'partitioned', '-coupling', 'explicit']), ('implicit', ['-scheme', 'partitioned', '-coupling', 'implicit'])]
+factors = [float(x) for x in a.factors.split(',')]
+dts = [float(x) for x in a.dts.split(',')]
+results = []
+
+
+def cell(f, dt):
+    row = {'factor': f, 'dt': dt}
+    for name, opts in schemes:
+        out = os.path.join(a.out, '%s_f%g_dt%g_%s' % (a.case, f, dt, name))
+        o = base + stiffness(f) + opts + ['-dt', '%g' % dt, '-t_final', '%g' % (a.steps * dt), '-mesh_size_factor', '%g' % mesh_factor, '-output_every', '0', '-output_times', '']
+        rc, wall, err = sr.run(case, out, o)
+        s = sr.summary(out)
+        if s is None:
+            row[name] = {'ok': False, 'text': 'error (exit %d)' % rc}
+            continue
+        ok = s['status'] == 'ok'
+        per = s['wall_time_s']['per_step']
+        txt = ('completes' if ok else 'fails at step %d' % s.get('failed_step', 0))
+        txt += ': Newton %.1f/%d' % (s['newton']['mean'], s['newton']['max'])
+        if 'coupling' in s and name == 'implicit':
+            txt += ', passes %.1f/%d' % (s['coupling']['mean'], s['coupling']['max'])
+        txt += ', %.2f s/step' % per
+        row[name] = {'ok': ok, 'text': txt, 'disp': s.get('displacement', {}).get('max', 0)}
+        print('%s f=%g dt=%g %s: %s' % (a.case, f, dt, name, txt), file=sys.stderr, flush=True)
+    return row
+
+
+for f in factors:
+    for dt in dts:
+        results.append(cell(f, dt))
+if a.extend:
+    f = factors[-1]
+    while f > 1e-8 and all(r['monolithic']['ok'] for r in results if r['factor'] == f):
+        f /= 10
+        for dt in dts:
+            results.append(cell(f, dt))
+
+print('%s case, %d steps per run, mesh size factor %g (wall stiffness = factor x the case\'s).' % (a.case, a.steps, mesh_factor))
+print('')
+print('| stiffness factor | dt (s) | monolithic | partitioned explicit | partitioned implicit (Aitken) | peak displacement (m, monolithic) |')
+print('|---|---|---|---|---|---|')
+for r in results:
+    print('| %g | %g | %s | %s | %s | %.3e |' % (r['factor'], r['dt'], r['monolithic']['text'], r['explicit']['text'], r['implicit']['text'], r['monolithic'].get('disp', 0)))
