@@ -27,3 +27,10 @@ test_newton_fsi = executable('test_newton_fsi', 'test_newton_fsi.c', dependencie
 test('newton_fsi', test_newton_fsi, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
 test('turek_hron_fsi1', python, args : [files('test_turek_hron.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)
 test('schemes', python, args : [files('test_schemes.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
+
+test_history = executable('test_history', 'test_history.c', dependencies : stenofsi_dep)
+test('history', test_history, suite : 'unit', env : test_env)
+
+test_zone_rupture = executable('test_zone_rupture', 'test_zone_rupture.c', dependencies : stenofsi_dep)
+test('zone_rupture', test_zone_rupture, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
+test('modified_carreau_breakdown', python, args : [files('test_breakdown.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe)

@@ -5,7 +5,8 @@
 // names = 2: "inlet" left, "wall" bottom and top, "outlet" right.
 // solid = 1 names the surface "solid" instead of "fluid"; then
 // names = 3: "dirichlet" on all four sides (patch test);
-// names = 4: "wall_fixed" on the left, the other sides traction-free (cantilever).
+// names = 4: "wall_fixed" on the left, the other sides traction-free (cantilever);
+// names = 5: "wall" on all four sides (a closed cavity; the rupture verification).
 If (!Exists(Lx)) Lx = 1; EndIf
 If (!Exists(Ly)) Ly = 1; EndIf
 If (!Exists(n)) n = 8; EndIf
@@ -28,6 +29,8 @@ If (names == 3)
   Physical Curve("dirichlet") = {1, 2, 3, 4};
 ElseIf (names == 4)
   Physical Curve("wall_fixed") = {4};
+ElseIf (names == 5)
+  Physical Curve("wall") = {1, 2, 3, 4};
 ElseIf (names == 0)
   Physical Curve("dirichlet") = {1, 3, 4};
   Physical Curve("traction") = {2};

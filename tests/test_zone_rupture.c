@@ -1,0 +1,204 @@
+/* Solidification zone and rupture solve.
+ * A. Detection on synthetic fields on a channel: D_mu = three discs (one on the wall
+ *    downstream of the crest, one on the wall upstream, one floating), D_v = a band along
+ *    the wall plus the floating disc.  Only the downstream wall piece is kept (and the
+ *    upstream one too with keep_all; the floating one never); the zone, its area, its
+ *    Gamma_1 and Gamma_2 are checked against an independent count.
+ * B. The rupture elasticity (mixed P2/P1) against a manufactured displacement on the unit
+ *    square, at nu = 0.3 and nu = 0.492: displacement L2 order >= 2.9 and H1 order >= 1.9,
+ *    and no locking.  The displacement is u = a (u_div-free + (mu/lambda) u_dilation), so that
+ *    the pressure -lambda div u stays the same as lambda grows (the nearly incompressible
+ *    limit of one family of problems): a locking-free method keeps its error as nu -> 1/2
+ *    (asserted: the error at 0.492 within a factor 2 of the one at 0.3), a locking one loses
+ *    accuracy by the factor lambda/mu. */
+#include <stenofsi/zone.h>
+#include "fixtures.h"
+
+static void Centroid(FsiMesh mesh, PetscInt c, PetscReal x[2])
+{
+  x[0] = x[1] = 0;
+  for (PetscInt a = 0; a < 3; a++)
+    for (int i = 0; i < 2; i++) x[i] += mesh->x[2 * mesh->cells[6 * c + a] + i] / 3;
+}
+
+static PetscBool InDisc(const PetscReal x[2], PetscReal cx, PetscReal cy, PetscReal r)
+{
+  return (PetscBool)(PetscSqr(x[0] - cx) + PetscSqr(x[1] - cy) < r * r);
+}
+
+static PetscErrorCode Detection(void)
+{
+  FsiMesh         mesh;
+  FsiProblem      prob;
+  const char     *names[]  = {"n", "names", "Lx", "Ly"};
+  const PetscReal values[] = {16, 2, 4, 1};
+
+  PetscFunctionBeginUser;
+  PetscCall(TestLoadMesh("meshes/channel.geo", 1.0, 4, names, values, &mesh));
+  PetscCall(FsiProblemCreate(PETSC_COMM_WORLD, mesh, &prob));
+  PetscCall(FsiProblemSetUp(prob));
+  const PetscInt nc = mesh->ncells;
+  PetscReal     *mu_bar, *speed_bar;
+  PetscInt      *expect_down, *expect_all;
+  PetscCall(PetscMalloc4(nc, &mu_bar, nc, &speed_bar, nc, &expect_down, nc, &expect_all));
+  for (PetscInt c = 0; c < nc; c++) {
+    PetscReal x[2];
+    Centroid(mesh, c, x);
+    const PetscBool d1 = InDisc(x, 2.0, 0.0, 0.5), d2 = InDisc(x, 0.5, 0.6, 0.2), d3 = InDisc(x, 0.5, 0.0, 0.3), band = (PetscBool)(x[1] < 0.35);
+    mu_bar[c]      = (d1 || d2 || d3) ? 0.05 : 0.01;
+    speed_bar[c]   = (band || d2) ? 1e-4 : 1e-2;
+    expect_down[c] = d1 && band;
+    expect_all[c]  = (d1 || d3) && band;
+  }
+  FsiZoneParams zp = {.enabled = PETSC_TRUE, .t0 = 0, .mu_th = 0.04, .v_th = 1e-3, .crest_x = 1.0, .keep_all = PETSC_FALSE, .E = 1, .nu = 0.3};
+  for (int pass = 0; pass < 2; pass++) {
+    FsiZone   z;
+    PetscInt *expect = pass ? expect_all : expect_down, bad = 0, n1 = 0, n2 = 0;
+    PetscReal area   = 0;
+    zp.keep_all      = pass ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(FsiZoneDetect(mesh, prob->layout->roles, mu_bar, speed_bar, &zp, &z));
+    for (PetscInt c = 0; c < nc; c++) {
+      if (z.in_zone[c] != expect[c]) bad++;
+      if (!expect[c]) continue;
+      const PetscReal *a = &mesh->x[2 * mesh->cells[6 * c]], *b = &mesh->x[2 * mesh->cells[6 * c + 1]], *d = &mesh->x[2 * mesh->cells[6 * c + 2]];
+      area += 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]));
+      for (PetscInt e = 0; e < 3; e++) {
+        PetscInt nb = mesh->cell_neighbors[3 * c + e];
+        if (nb >= 0 && !expect[nb]) n1++; /* blood across */
+        if (nb < 0) n2++;                 /* the wall (the band stays clear of inlet and outlet) */
+      }
+    }
+    char label[160];
+    PetscCall(PetscSNPrintf(label, sizeof label, "detection (%s): components of D_mu and D_v", pass ? "keep_all" : "downstream of the crest"));
+    CHECK_TRUE(label, z.ncomponents == 3);
+    PetscCall(PetscSNPrintf(label, sizeof label, "detection (%s): cells of R_s that differ from the expected zone", pass ? "keep_all" : "downstream"));
+    CHECK_LE(label, bad, 0);
+    PetscCall(PetscSNPrintf(label, sizeof label, "detection (%s): area of R_s against the expected cells", pass ? "keep_all" : "downstream"));
+    CHECK_LE(label, PetscAbsReal(z.area - area) / area, 1e-14);
+    PetscCall(PetscSNPrintf(label, sizeof label, "detection (%s): Gamma_1 and Gamma_2 edge counts", pass ? "keep_all" : "downstream"));
+    CHECK_TRUE(label, z.ngamma1 == n1 && z.ngamma2 == n2 && n1 > 0 && n2 > 0);
+    if (!pass) {
+      CHECK_LE("detection: centroid of R_s on the downstream disc's axis (x = 2)", PetscAbsReal(z.centroid[0] - 2.0), 1e-2);
+      CHECK_TRUE("detection: the floating disc is a component but not kept", z.components[0].kept + z.components[1].kept + z.components[2].kept == 1);
+    }
+    PetscCall(FsiZoneDestroy(&z));
+  }
+  PetscCall(PetscFree4(mu_bar, speed_bar, expect_down, expect_all));
+  PetscCall(FsiProblemDestroy(&prob));
+  PetscFunctionReturn(0);
+}
+
+/* u = a [(sin(pi x) cos(pi y), -cos(pi x) sin(pi y)) + (mu/lambda) (sin(pi x) sin(pi y), sin(pi x) sin(pi y))] */
+typedef struct {
+  PetscReal mu, lambda;
+} Lame;
+static const PetscReal amp = 1e-3;
+
+static PetscErrorCode Exact(void *ctx, const PetscReal x[2], PetscReal u[2], PetscReal g[2][2])
+{
+  const Lame     *l  = (const Lame *)ctx;
+  const PetscReal sx = PetscSinReal(PETSC_PI * x[0]), cx = PetscCosReal(PETSC_PI * x[0]), sy = PetscSinReal(PETSC_PI * x[1]), cy = PetscCosReal(PETSC_PI * x[1]);
+  const PetscReal e  = l->mu / l->lambda, P = PETSC_PI;
+  u[0] = amp * (sx * cy + e * sx * sy);
+  u[1] = amp * (-cx * sy + e * sx * sy);
+  if (g) {
+    g[0][0] = amp * P * (cx * cy + e * cx * sy);
+    g[0][1] = amp * P * (-sx * sy + e * sx * cy);
+    g[1][0] = amp * P * (sx * sy + e * cx * sy);
+    g[1][1] = amp * P * (-cx * cy + e * sx * cy);
+  }
+  return 0;
+}
+
+static void Stress(const Lame *l, const PetscReal x[2], PetscReal S[2][2])
+{
+  PetscReal u[2], g[2][2];
+  Exact((void *)l, x, u, g);
+  const PetscReal tr = g[0][0] + g[1][1];
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) S[i][j] = l->mu * (g[i][j] + g[j][i]) + (i == j ? l->lambda * tr : 0);
+}
+
+static PetscErrorCode Dirichlet(void *ctx, const PetscReal x[2], PetscReal v[2])
+{
+  return Exact(ctx, x, v, NULL);
+}
+
+static PetscErrorCode BodyForce(void *ctx, const PetscReal x[2], PetscReal f[2])
+{
+  const Lame     *l = (const Lame *)ctx;
+  const PetscReal h = 1e-5;
+  f[0] = f[1] = 0;
+  for (int j = 0; j < 2; j++) {
+    PetscReal xp[2] = {x[0], x[1]}, xm[2] = {x[0], x[1]}, Sp[2][2], Sm[2][2];
+    xp[j] += h;
+    xm[j] -= h;
+    Stress(l, xp, Sp);
+    Stress(l, xm, Sm);
+    for (int i = 0; i < 2; i++) f[i] -= (Sp[i][j] - Sm[i][j]) / (2 * h);
+  }
+  return 0;
+}
+
+static PetscErrorCode Rupture(PetscReal nu, PetscInt n, PetscReal *l2, PetscReal *h1)
+{
+  FsiMesh         mesh;
+  FsiProblem      prob;
+  const char     *names[]  = {"n", "names"};
+  const PetscReal values[] = {(PetscReal)n, 5}; /* walls all round: the whole boundary is Gamma_2 */
+  const PetscReal E        = 14.5e6;
+  Lame            l        = {E / (2 * (1 + nu)), E * nu / ((1 + nu) * (1 - 2 * nu))};
+
+  PetscFunctionBeginUser;
+  PetscCall(TestLoadMesh("meshes/channel.geo", 1.0, 2, names, values, &mesh));
+  PetscCall(FsiProblemCreate(PETSC_COMM_WORLD, mesh, &prob));
+  PetscCall(FsiProblemSetUp(prob));
+  /* the whole square is the zone, its whole boundary Gamma_2 */
+  PetscReal *mu_bar, *speed_bar;
+  PetscCall(PetscMalloc2(mesh->ncells, &mu_bar, mesh->ncells, &speed_bar));
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    mu_bar[c]    = 1;
+    speed_bar[c] = 0;
+  }
+  FsiZoneParams zp = {.enabled = PETSC_TRUE, .mu_th = 0.5, .v_th = 0.5, .crest_x = -1, .keep_all = PETSC_TRUE, .E = E, .nu = nu};
+  FsiZone       z;
+  FsiRupture    r;
+  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, mu_bar, speed_bar, &zp, &z));
+  PetscCheck(z.ncells == mesh->ncells && z.ngamma1 == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected zone");
+  PetscCall(FsiRuptureCreate(prob, &z, E, nu, &r));
+  PetscCall(FsiRuptureSetVerification(r, Dirichlet, BodyForce, &l));
+  PetscScalar     *u;
+  FsiRuptureResult res;
+  PetscCall(PetscCalloc1(prob->layout->N, &u));
+  PetscCall(FsiRuptureSolve(r, u, NULL, &res));
+  PetscCall(FsiRuptureErrors(r, Exact, &l, l2, h1));
+  PetscCall(PetscFree(u));
+  PetscCall(FsiRuptureDestroy(&r));
+  PetscCall(FsiZoneDestroy(&z));
+  PetscCall(PetscFree2(mu_bar, speed_bar));
+  PetscCall(FsiProblemDestroy(&prob));
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv)
+{
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  PetscCall(Detection());
+  const PetscInt  levels[] = {4, 8, 16, 32};
+  const PetscReal nus[2]   = {0.3, 0.492};
+  PetscReal       err[2][4][2];
+  for (int k = 0; k < 2; k++) {
+    for (int l = 0; l < 4; l++) {
+      PetscCall(Rupture(nus[k], levels[l], &err[k][l][0], &err[k][l][1]));
+      PetscPrintf(PETSC_COMM_WORLD, "     rupture elasticity, nu = %.3f, h = 1/%-2d: |u - u_h| %.4e  |grad(u - u_h)| %.4e\n", (double)nus[k], (int)levels[l], (double)err[k][l][0], (double)err[k][l][1]);
+    }
+    char label[160];
+    PetscCall(PetscSNPrintf(label, sizeof label, "rupture elasticity, nu = %.3f: displacement L2 order (finest pair)", (double)nus[k]));
+    CHECK_GE(label, PetscLog2Real(err[k][2][0] / err[k][3][0]), 2.9);
+    PetscCall(PetscSNPrintf(label, sizeof label, "rupture elasticity, nu = %.3f: displacement H1 order (finest pair)", (double)nus[k]));
+    CHECK_GE(label, PetscLog2Real(err[k][2][1] / err[k][3][1]), 1.9);
+  }
+  CHECK_LE("no locking: L2 error at nu = 0.492 / at nu = 0.3 (finest mesh)", err[1][3][0] / err[0][3][0], 2.0);
+  PetscCall(PetscFinalize());
+  return TEST_RESULT();
+}
