@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Monolithic against partitioned (the paper's scheme).
 
-1. Agreement on the paper case (paper wall; coarse mesh, t in [0, 0.1] s).  Both schemes are
-   first order in time and differ by their splitting: the partitioned fluid step lags the
-   viscosity and the convecting velocity by one step and sees the previous domain.  The
+1. Agreement on the paper case with the (implicit) Carreau law (paper wall; coarse mesh,
+   t in [0, 0.1] s).  Both schemes are first order in time and differ by their splitting:
+   the partitioned fluid step lags the viscosity and the convecting velocity by one step and
+   sees the previous domain.  The
    difference of the two is therefore O(dt): it must be below 10% at dt = 0.01 s for the
    speeds at A and C, the peak wall displacement, the interface force and sigma_max at A
    (the viscosity falls from 0.056 to 0.01 Pa s in these 0.1 s: |d ln mu / dt| ~ 17/s,
@@ -48,7 +49,7 @@ diff = {}
 for dt in ('0.01', '0.005'):
     res = {}
     for scheme in ('monolithic', 'partitioned'):
-        rc, err, s, rows, _ = run('paper.opts', '%s_%s' % (scheme, dt), ['-scheme', scheme, '-t_final', '0.1', '-dt', dt])
+        rc, err, s, rows, _ = run('paper.opts', '%s_%s' % (scheme, dt), ['-scheme', scheme, '-t_final', '0.1', '-dt', dt, '-fluid_viscosity_model', 'carreau'])
         check('paper case, %s, dt = %s: completes' % (scheme, dt), rc == 0 and s and s['status'] == 'ok', err.strip()[-200:])
         res[scheme] = rows[-1] if rows else None
     if res['monolithic'] and res['partitioned']:
