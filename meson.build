@@ -45,6 +45,7 @@ libstenofsi_src = files(
   'src/post/zone.c',
   'src/post/rupture.c',
   'src/io/output.c',
+  'src/io/checkpoint.c',
   'src/case.c',
   'src/run.c',
 )

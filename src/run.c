@@ -4,7 +4,12 @@
  * series.csv row -> VTU snapshot when due -> progress line on stderr. */
 #include <stenofsi/run.h>
 #include <stenofsi/zone.h>
+#include <stenofsi/checkpoint.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <math.h>
 #include <string.h>
 
 struct _n_FsiRun {
@@ -52,6 +57,14 @@ struct _n_FsiRun {
   FsiRuptureResult rupture_last, rupture_peak;
   PetscReal      rupture_peak_time[6];
   PetscReal     *zone_u, *zone_u_mean, *zone_smax, *zone_cellfield[3];
+  PetscReal     *zone_mu_bar_t0, *zone_speed_bar_t0; /* the cell means the zone was detected from */
+  long           rupture_offset, series_offset;
+  /* step control */
+  PetscReal      dt_min, dt_growth, dt_cut, dt_cur;
+  PetscInt       successes, rejections;
+  /* checkpoints */
+  PetscInt       checkpoint_every, checkpoint_keep, series_columns;
+  char           restart[PETSC_MAX_PATH_LEN];
 };
 
 static PetscErrorCode LocateForceBoundaries(FsiRun run)
@@ -85,10 +98,23 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   PetscCall(FsiCaseSetFromOptions(comm, case_file, &run->c));
   PetscCall(PetscStrncpy(run->scheme_name, "monolithic", sizeof run->scheme_name));
   PetscOptionsBegin(comm, NULL, "Scheme", NULL);
+  run->dt_growth       = 2.0;
+  run->dt_cut          = 0.5;
+  run->checkpoint_keep = 2;
+  PetscCall(PetscOptionsReal("-dt_min", "smallest time step a failing step may be cut to (default dt/1024) [s]", NULL, run->dt_min, &run->dt_min, NULL));
+  PetscCall(PetscOptionsReal("-dt_growth", "factor by which a cut time step grows back, after two accepted steps, up to -dt [-]", NULL, run->dt_growth, &run->dt_growth, NULL));
+  PetscCall(PetscOptionsInt("-checkpoint_every", "write a checkpoint every N accepted steps (0: only when a run fails) [-]", NULL, run->checkpoint_every, &run->checkpoint_every, NULL));
+  PetscCall(PetscOptionsInt("-checkpoint_keep", "how many checkpoints to keep [-]", NULL, run->checkpoint_keep, &run->checkpoint_keep, NULL));
+  PetscCall(PetscOptionsString("-restart", "continue from a checkpoint: a file, or latest (the newest in <output dir>/checkpoints)", NULL, run->restart, run->restart, sizeof run->restart, NULL));
   PetscCall(PetscOptionsReal("-fail_max_displacement", "stop the run as diverged when a displacement exceeds this (default: a tenth of the domain's size) [m]", NULL, run->max_displacement_allowed, &run->max_displacement_allowed, NULL));
   PetscCall(PetscOptionsString("-scheme", "time-step scheme: monolithic (one Newton solve of the whole residual per step) or partitioned (the paper's staggered fluid / wall / mesh loop)", NULL, run->scheme_name, run->scheme_name, sizeof run->scheme_name, NULL));
   PetscOptionsEnd();
 
+  if (run->dt_min <= 0) run->dt_min = run->c.dt / 1024;
+  PetscCheck(run->dt_min <= run->c.dt, comm, PETSC_ERR_USER_INPUT, "-dt_min (%g s) must not exceed -dt (%g s)", (double)run->dt_min, (double)run->c.dt);
+  PetscCheck(run->dt_growth >= 1, comm, PETSC_ERR_USER_INPUT, "-dt_growth must be at least 1 (got %g)", (double)run->dt_growth);
+  PetscCheck(run->checkpoint_every >= 0 && run->checkpoint_keep >= 1, comm, PETSC_ERR_USER_INPUT, "-checkpoint_every must be >= 0 and -checkpoint_keep >= 1");
+  if (run->rank == 0) PetscCall(FsiCheckOutputDirectory(run->c.output_dir));
   PetscCall(FsiCaseLoadMesh(comm, &run->c, &mesh));
   PetscCall(FsiProblemCreate(comm, mesh, &run->prob));
   PetscCall(FsiProblemSetFromOptions(run->prob));
@@ -122,30 +148,49 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
 }
 
 /* ---------- outputs ---------- */
-static PetscErrorCode OpenOutputs(FsiRun run)
+static PetscErrorCode CountColumns(FsiRun run, const char *header)
 {
-  char path[PETSC_MAX_PATH_LEN];
+  PetscFunctionBeginUser;
+  run->series_columns = 1;
+  for (const char *p = header; *p; p++) run->series_columns += *p == ',';
+  PetscFunctionReturn(0);
+}
+
+/* Open the series for a new run (fresh files), or for a restart (the files cut back to the
+ * checkpoint's step, so that every step appears once). */
+static PetscErrorCode OpenOutputs(FsiRun run, long series_offset)
+{
+  char path[PETSC_MAX_PATH_LEN], header[4096];
+  int  n = 0;
 
   PetscFunctionBeginUser;
   if (run->rank) PetscFunctionReturn(0);
   PetscCall(FsiMakeDirectory(run->c.output_dir));
-  PetscCall(FsiVtuSeriesCreate(run->c.output_dir, "fields", &run->vtu));
-  PetscCall(PetscSNPrintf(path, sizeof path, "%s/series.csv", run->c.output_dir));
-  run->series = fopen(path, "w");
-  PetscCheck(run->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-  fprintf(run->series, "step,t,dt,inlet_U,newton_iterations,residual,factorizations");
-  if (run->partitioned) fprintf(run->series, ",coupling_iterations,interface_residual");
+  if (!run->vtu.basename[0]) PetscCall(FsiVtuSeriesCreate(run->c.output_dir, "fields", &run->vtu));
+  n += snprintf(header + n, sizeof header - n, "step,accepted,t,dt,inlet_U,newton_iterations,residual,factorizations");
+  if (run->partitioned) n += snprintf(header + n, sizeof header - n, ",coupling_iterations,interface_residual");
   for (PetscInt k = 0; k < run->c.nprobes; k++) {
-    const char *n = run->probes[k].name;
-    fprintf(run->series, ",%s_speed,%s_pressure,%s_viscosity,%s_max_shear_stress", n, n, n, n);
-    if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",%s_ux,%s_uy", n, n);
+    const char *pn = run->probes[k].name;
+    n += snprintf(header + n, sizeof header - n, ",%s_speed,%s_pressure,%s_viscosity,%s_max_shear_stress", pn, pn, pn, pn);
+    if (run->prob->layout->active[FSI_FIELD_XI]) n += snprintf(header + n, sizeof header - n, ",%s_ux,%s_uy", pn, pn);
   }
-  for (PetscInt k = 0; k < run->c.nforces; k++) fprintf(run->series, ",%s_fx,%s_fy", run->c.forces[k], run->c.forces[k]);
-  if (run->prob->layout->active[FSI_FIELD_V]) fprintf(run->series, ",max_speed,viscosity_space_avg,mean_viscosity_space_avg");
-  if (run->flux_bd[0] >= 0) fprintf(run->series, ",inlet_flux");
-  if (run->flux_bd[1] >= 0) fprintf(run->series, ",outlet_flux");
-  if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(run->series, ",max_displacement");
-  fprintf(run->series, ",step_time_s\n");
+  for (PetscInt k = 0; k < run->c.nforces; k++) n += snprintf(header + n, sizeof header - n, ",%s_fx,%s_fy", run->c.forces[k], run->c.forces[k]);
+  if (run->prob->layout->active[FSI_FIELD_V]) n += snprintf(header + n, sizeof header - n, ",max_speed,viscosity_space_avg,mean_viscosity_space_avg");
+  if (run->flux_bd[0] >= 0) n += snprintf(header + n, sizeof header - n, ",inlet_flux");
+  if (run->flux_bd[1] >= 0) n += snprintf(header + n, sizeof header - n, ",outlet_flux");
+  if (run->prob->layout->active[FSI_FIELD_XI]) n += snprintf(header + n, sizeof header - n, ",max_displacement");
+  n += snprintf(header + n, sizeof header - n, ",step_time_s");
+  PetscCheck(n < (int)sizeof header, PETSC_COMM_SELF, PETSC_ERR_SUP, "series header too long");
+  PetscCall(CountColumns(run, header));
+  PetscCall(PetscSNPrintf(path, sizeof path, "%s/series.csv", run->c.output_dir));
+  if (series_offset > 0) {
+    PetscCheck(truncate(path, series_offset) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot cut %s back to the checkpoint", path);
+    run->series = fopen(path, "a");
+  } else {
+    run->series = fopen(path, "w");
+    if (run->series) fprintf(run->series, "%s\n", header);
+  }
+  PetscCheck(run->series, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
   fflush(run->series);
   PetscFunctionReturn(0);
 }
@@ -205,7 +250,7 @@ static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, co
 
   PetscFunctionBeginUser;
   if (run->rank) PetscFunctionReturn(0);
-  fprintf(f, "%d,%.10g,%.6g,%.12g,%d,%.4e,%d", (int)step, (double)run->t, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, run->t) : 0), (int)st->newton_iterations, (double)st->residual, (int)st->factorizations);
+  fprintf(f, "%d,1,%.10g,%.6g,%.12g,%d,%.4e,%d", (int)step, (double)run->t, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, run->t) : 0), (int)st->newton_iterations, (double)st->residual, (int)st->factorizations);
   if (run->partitioned) fprintf(f, ",%d,%.4e", (int)st->coupling_iterations, (double)st->interface_residual);
   for (PetscInt k = 0; k < run->c.nprobes; k++) {
     const FsiPointValues *v = &run->probe_last[k];
@@ -218,6 +263,20 @@ static PetscErrorCode WriteSeriesRow(FsiRun run, PetscInt step, PetscReal dt, co
   for (int k = 0; k < 2; k++)
     if (run->flux_bd[k] >= 0) fprintf(f, ",%.10e", (double)run->flux_last[k]);
   if (run->prob->layout->active[FSI_FIELD_XI]) fprintf(f, ",%.8e", (double)run->last_disp);
+  fprintf(f, ",%.4f\n", (double)step_time);
+  fflush(f);
+  PetscFunctionReturn(0);
+}
+
+/* A rejected attempt: its time, step size, Newton figures; the other columns empty. */
+static PetscErrorCode WriteRejectionRow(FsiRun run, PetscInt step, PetscReal t_try, PetscReal dt, const FsiStepStats *st, PetscReal step_time)
+{
+  FILE *f = run->series;
+
+  PetscFunctionBeginUser;
+  if (run->rank) PetscFunctionReturn(0);
+  fprintf(f, "%d,0,%.10g,%.6g,%.12g,%d,%.4e,%d", (int)step, (double)t_try, (double)dt, (double)(run->prob->inlet.present ? FsiInletWaveform(&run->prob->inlet, t_try) : 0), (int)st->newton_iterations, PetscIsInfOrNanReal(st->residual) ? 0.0 : (double)st->residual, (int)st->factorizations);
+  for (PetscInt k = 8; k < run->series_columns - 1; k++) fprintf(f, ",");
   fprintf(f, ",%.4f\n", (double)step_time);
   fflush(f);
   PetscFunctionReturn(0);
@@ -300,7 +359,13 @@ static PetscErrorCode DetectZone(FsiRun run)
   FsiZone *z = &run->zone;
 
   PetscFunctionBeginUser;
-  PetscCall(FsiZoneDetect(run->prob->mesh, run->prob->layout->roles, run->cell_mu_bar, run->cell_speed_bar, &run->zp, z));
+  const PetscInt nc = run->prob->mesh->ncells;
+  if (!run->zone_mu_bar_t0) { /* a restart already holds them */
+    PetscCall(PetscMalloc2(nc, &run->zone_mu_bar_t0, nc, &run->zone_speed_bar_t0));
+    PetscCall(PetscArraycpy(run->zone_mu_bar_t0, run->cell_mu_bar, nc));
+    PetscCall(PetscArraycpy(run->zone_speed_bar_t0, run->cell_speed_bar, nc));
+  }
+  PetscCall(FsiZoneDetect(run->prob->mesh, run->prob->layout->roles, run->zone_mu_bar_t0, run->zone_speed_bar_t0, &run->zp, z));
   run->zone_detected = PETSC_TRUE;
   run->zone_time     = run->t;
   PetscCall(PetscPrintf(run->comm, "zone at t0 = %g s (mu_th %g Pa s, v_th %g m/s): |D_mu| %.3e m^2, |D_v| %.3e m^2, |D_mu and D_v| %.3e m^2 in %d components; R_s %d cells, area %.3e m^2, centroid (%.5f, %.5f) m, |Gamma_1| %d and |Gamma_2| %d edges\n", (double)run->t, (double)run->zp.mu_th,
@@ -317,11 +382,16 @@ static PetscErrorCode DetectZone(FsiRun run)
     char path[PETSC_MAX_PATH_LEN];
     PetscCall(FsiRuptureCreate(run->prob, z, run->zp.E, run->zp.nu, &run->rupture));
     PetscCall(PetscCalloc3(2 * mesh->nnodes, &run->zone_u, 2 * mesh->nnodes, &run->zone_u_mean, mesh->nnodes, &run->zone_smax));
-    PetscCall(FsiVtuSeriesCreate(run->c.output_dir, "rupture", &run->zone_vtu));
+    if (!run->zone_vtu.basename[0]) PetscCall(FsiVtuSeriesCreate(run->c.output_dir, "rupture", &run->zone_vtu));
     PetscCall(PetscSNPrintf(path, sizeof path, "%s/rupture.csv", run->c.output_dir));
-    run->rupture_csv = fopen(path, "w");
+    if (run->rupture_offset > 0) { /* a restart: cut back to the checkpoint's step */
+      PetscCheck(truncate(path, run->rupture_offset) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot cut %s back to the checkpoint", path);
+      run->rupture_csv = fopen(path, "a");
+    } else {
+      run->rupture_csv = fopen(path, "w");
+      if (run->rupture_csv) fprintf(run->rupture_csv, "step,t,u_mean_zone,u_mean_gamma1,u_mean_gamma2,force_gamma1_x,force_gamma1_y,force_gamma1,smax_mean_gamma1,smax_max_zone,area,len_gamma1,len_gamma2\n");
+    }
     PetscCheck(run->rupture_csv, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-    fprintf(run->rupture_csv, "step,t,u_mean_zone,u_mean_gamma1,u_mean_gamma2,force_gamma1_x,force_gamma1_y,force_gamma1,smax_mean_gamma1,smax_max_zone,area,len_gamma1,len_gamma2\n");
   } else if (z->ncells > 0) PetscCall(PetscPrintf(PETSC_COMM_SELF, "stenofsi: the zone does not touch the wall (no Gamma_2): no rupture solve\n"));
   PetscFunctionReturn(0);
 }
@@ -463,8 +533,11 @@ static PetscErrorCode WriteSummary(FsiRun run)
   PetscCall(FsiJsonEndObject(&j));
   PetscCall(FsiJsonBool(&j, "steady", run->prob->steady));
   PetscCall(FsiJsonInt(&j, "steps", run->steps));
+  PetscCall(FsiJsonInt(&j, "rejected_steps", run->rejections));
+  if (run->restart[0]) PetscCall(FsiJsonString(&j, "restarted_from", run->restart));
   PetscCall(FsiJsonReal(&j, "t_final", run->t));
   PetscCall(FsiJsonReal(&j, "dt", run->c.dt));
+  PetscCall(FsiJsonReal(&j, "dt_min", run->dt_min));
   PetscCall(FsiJsonBeginObject(&j, "newton"));
   PetscCall(FsiJsonInt(&j, "total", run->newton_total));
   PetscCall(FsiJsonReal(&j, "mean", run->steps ? (PetscReal)run->newton_total / run->steps : 0));
@@ -542,73 +615,369 @@ static void FormatDuration(double s, char *buf, size_t len)
   else snprintf(buf, len, "%dh%02dm", (int)(s / 3600), ((int)s % 3600) / 60);
 }
 
-static PetscBool SnapshotDue(const FsiCase *c, PetscInt step, PetscInt nsteps, PetscReal t, PetscReal dt)
+/* A snapshot is due at the last step, every -output_every accepted steps, and at the first
+ * step reaching each of -output_times. */
+static PetscBool SnapshotDue(const FsiCase *c, PetscInt step, PetscBool last, PetscReal t_old, PetscReal t_new)
 {
-  if (step == nsteps) return PETSC_TRUE;
+  const PetscReal eps = 1e-6 * c->dt;
+  if (last) return PETSC_TRUE;
   if (c->output_every > 0 && step % c->output_every == 0) return PETSC_TRUE;
   for (PetscInt k = 0; k < c->noutput_times; k++)
-    if (PetscAbsReal(t - c->output_times[k]) < 0.5 * dt) return PETSC_TRUE;
+    if (t_old < c->output_times[k] - eps && t_new >= c->output_times[k] - eps) return PETSC_TRUE;
   return PETSC_FALSE;
+}
+
+/* ---------- checkpoints ---------- */
+/* The whole state of the run, written or read in one order (FsiCheckpoint is symmetric).
+ * Everything a step depends on is here: the unknowns, the scheme's own vectors (previous
+ * state, scaling, mesh velocity), the viscosity history with its running averages, the zone
+ * and the rupture's time average, and the counters, peaks and file positions of the
+ * outputs.  Reading stops at the first mismatch, before any output file is touched. */
+static PetscErrorCode CheckpointIO(FsiRun run, FsiCheckpoint *ck)
+{
+  const PetscBool reading = (PetscBool)!ck->writing;
+  FsiProblem      prob    = run->prob;
+  FsiHistory      h       = prob->history;
+  const PetscInt  nc = prob->mesh->ncells, np = run->c.nprobes;
+  PetscMPIInt     size;
+  PetscLogDouble  now;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(run->comm, &size));
+  PetscCall(PetscTime(&now));
+  {
+    /* identity: the same scheme, mesh, unknowns and number of processes */
+    char     scheme[64];
+    PetscInt ident[4] = {prob->layout->N, nc, (PetscInt)size, np};
+    PetscCall(PetscStrncpy(scheme, run->scheme_name, sizeof scheme));
+    PetscCall(FsiCheckpointString(ck, "scheme", sizeof scheme, scheme));
+    PetscCheck(!strcmp(scheme, run->scheme_name), run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written by -scheme %s, this run uses %s", ck->path, scheme, run->scheme_name);
+    PetscCall(FsiCheckpointInts(ck, "identity", 4, ident));
+    PetscCheck(ident[0] == prob->layout->N && ident[1] == nc, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s holds %d unknowns on %d cells, this run has %d on %d: another mesh or case", ck->path, (int)ident[0], (int)ident[1], (int)prob->layout->N, (int)nc);
+    PetscCheck(ident[2] == size, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written by %d processes: restart it on %d", ck->path, (int)ident[2], (int)ident[2]);
+    PetscCheck(ident[3] == np, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s has %d probes, this run %d: keep -probes as they were", ck->path, (int)ident[3], (int)np);
+  }
+  {
+    FsiTimers *tm       = &prob->timers;
+    PetscReal  clock[13] = {run->t, run->dt_cur, now - run->t_start, run->zone_time, run->max_disp, run->max_disp_time, run->max_speed, run->max_speed_time, tm->assembly, tm->factorization, tm->solve, tm->output, h ? h->min_mu_inf_k : 0};
+    PetscCall(FsiCheckpointReals(ck, "clock", 13, clock));
+    if (reading) {
+      PetscCheck(run->c.t_final > clock[0] + 1e-9 * run->c.dt, run->comm, PETSC_ERR_USER_INPUT, "-t_final (%g s) is not after the checkpoint's time %g s: nothing to continue", (double)run->c.t_final, (double)clock[0]);
+      run->t              = clock[0];
+      run->dt_cur         = clock[1];
+      run->t_start        = now - clock[2];
+      run->zone_time      = clock[3];
+      run->max_disp       = clock[4];
+      run->max_disp_time  = clock[5];
+      run->max_speed      = clock[6];
+      run->max_speed_time = clock[7];
+      tm->assembly        = clock[8];
+      tm->factorization   = clock[9];
+      tm->solve           = clock[10];
+      tm->output          = clock[11];
+      if (h) h->min_mu_inf_k = clock[12];
+    }
+  }
+  PetscInt vtu_n = run->vtu.n, zone_vtu_n = run->zone_vtu.n;
+  {
+    PetscInt counters[15] = {run->steps, run->newton_total, run->newton_max, run->factorizations, run->snapshots, run->coupling_total, run->coupling_max, run->successes, run->rejections, run->zone_detected, run->rupture_solves, vtu_n, zone_vtu_n, h ? h->k : 0, h ? h->head : 0};
+    PetscCall(FsiCheckpointInts(ck, "counters", 15, counters));
+    if (reading) {
+      run->steps          = counters[0];
+      run->newton_total   = counters[1];
+      run->newton_max     = counters[2];
+      run->factorizations = counters[3];
+      run->snapshots      = counters[4];
+      run->coupling_total = counters[5];
+      run->coupling_max   = counters[6];
+      run->successes      = counters[7];
+      run->rejections     = counters[8];
+      run->zone_detected  = (PetscBool)counters[9];
+      run->rupture_solves = counters[10];
+      vtu_n               = counters[11];
+      zone_vtu_n          = counters[12];
+      if (h) {
+        h->k    = counters[13];
+        h->head = counters[14];
+      }
+    }
+  }
+  {
+    /* where the CSV series stood: a restart cuts them back to here */
+    long offsets[2] = {run->series ? ftell(run->series) : 0, run->rupture_csv ? ftell(run->rupture_csv) : 0};
+    PetscCall(FsiCheckpointLongs(ck, "offsets", 2, offsets));
+    if (reading) {
+      const char *names[2] = {"series.csv", "rupture.csv"};
+      for (int k = 0; k < 2 && run->rank == 0; k++) {
+        char        path[PETSC_MAX_PATH_LEN];
+        struct stat sb;
+        if (offsets[k] <= 0) continue;
+        PetscCall(PetscSNPrintf(path, sizeof path, "%s/%s", run->c.output_dir, names[k]));
+        PetscCheck(stat(path, &sb) == 0 && sb.st_size >= offsets[k], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s is missing or shorter than checkpoint %s records: the output dir does not hold that run's outputs", path, ck->path);
+      }
+      run->series_offset  = offsets[0];
+      run->rupture_offset = offsets[1];
+    }
+  }
+  if (np) {
+    PetscReal peaks[2 * FSI_MAX_PROBES];
+    for (PetscInt k = 0; k < np; k++) {
+      peaks[k]      = run->probe_peak_speed[k];
+      peaks[np + k] = run->probe_peak_time[k];
+    }
+    PetscCall(FsiCheckpointReals(ck, "probe_peaks", 2 * np, peaks));
+    for (PetscInt k = 0; k < np && reading; k++) {
+      run->probe_peak_speed[k] = peaks[k];
+      run->probe_peak_time[k]  = peaks[np + k];
+    }
+  }
+  PetscCall(FsiCheckpointVec(ck, "U", run->U));
+  {
+    FsiSchemeState ss;
+    char           tag[32];
+    PetscCall(FsiSchemeGetState(run->scheme, &ss));
+    for (PetscInt k = 0; k < ss.nvec; k++) {
+      PetscCall(PetscSNPrintf(tag, sizeof tag, "scheme_vec%d", (int)k));
+      PetscCall(FsiCheckpointVec(ck, tag, *ss.vec[k]));
+    }
+    PetscReal reals[8];
+    for (PetscInt k = 0; k < ss.nreal; k++) reals[k] = *ss.real[k];
+    PetscCall(FsiCheckpointReals(ck, "scheme_reals", ss.nreal, reals));
+    for (PetscInt k = 0; k < ss.nreal && reading; k++) *ss.real[k] = reals[k];
+  }
+  if (h) {
+    /* each point's history lives on the rank owning its cell: gather the owners' values */
+    const PetscInt nq = prob->tab.q.n, W = h->window;
+    PetscReal     *buf = NULL;
+    PetscReal     *arrays[3] = {h->recent, h->mu_sum, h->speed_sum};
+    const PetscInt len[3]    = {h->npoints * W, h->npoints, h->npoints}, width[3] = {W, 1, 1};
+    const char    *tags[3]   = {"history_recent", "history_mu_sum", "history_speed_sum"};
+    if (!reading) PetscCall(PetscMalloc1(len[0], &buf));
+    for (int a = 0; a < 3; a++) {
+      if (!reading) {
+        for (PetscInt i = 0; i < len[a]; i++) {
+          const PetscInt c = (i / width[a]) / nq;
+          buf[i]           = prob->part.cell_owner[c] == prob->part.rank ? arrays[a][i] : 0;
+        }
+        if (size > 1) PetscCallMPI(MPI_Reduce(run->rank ? buf : MPI_IN_PLACE, buf, (PetscMPIInt)len[a], MPIU_REAL, MPIU_SUM, 0, run->comm));
+        PetscCall(FsiCheckpointReals(ck, tags[a], len[a], buf));
+      } else PetscCall(FsiCheckpointReals(ck, tags[a], len[a], arrays[a]));
+    }
+    PetscCall(PetscFree(buf));
+  }
+  {
+    /* the snapshot series: how many were written, at which times */
+    PetscReal *times;
+    PetscInt   n[2] = {vtu_n, zone_vtu_n};
+    for (int k = 0; k < 2; k++) {
+      FsiVtuSeries *sr = k ? &run->zone_vtu : &run->vtu;
+      PetscCall(PetscMalloc1(n[k] + 1, &times));
+      if (!reading && run->rank == 0) PetscCall(PetscArraycpy(times, sr->times, n[k]));
+      PetscCall(FsiCheckpointReals(ck, k ? "zone_snapshot_times" : "snapshot_times", n[k], times));
+      if (reading && run->rank == 0) {
+        if (!sr->basename[0]) PetscCall(FsiVtuSeriesCreate(run->c.output_dir, k ? "rupture" : "fields", sr));
+        if (n[k] > 0) PetscCall(FsiVtuSeriesRestore(sr, n[k], times));
+      }
+      PetscCall(PetscFree(times));
+    }
+  }
+  if (run->zone_detected) {
+    if (reading) PetscCall(PetscMalloc2(nc, &run->zone_mu_bar_t0, nc, &run->zone_speed_bar_t0));
+    PetscCall(FsiCheckpointReals(ck, "zone_mu_bar_t0", nc, run->zone_mu_bar_t0));
+    PetscCall(FsiCheckpointReals(ck, "zone_speed_bar_t0", nc, run->zone_speed_bar_t0));
+    if (reading) {
+      /* the zone again from the same means (deterministic), and its rupture solver */
+      const PetscReal zone_time = run->zone_time;
+      run->zone_detected        = PETSC_FALSE;
+      PetscCall(DetectZone(run));
+      run->zone_time = zone_time;
+    }
+    PetscInt has_rupture = run->rupture ? 1 : 0;
+    PetscCall(FsiCheckpointInts(ck, "has_rupture", 1, &has_rupture));
+    PetscCheck(has_rupture == (run->rupture ? 1 : 0), run->comm, PETSC_ERR_FILE_UNEXPECTED, "checkpoint %s: the zone rebuilt differs from the one it records", ck->path);
+    if (has_rupture) {
+      /* the rupture solver exists on rank 0 only */
+      PetscInt   n = 0, *nsolves = NULL, ns = 0;
+      PetscReal *u_sum = NULL;
+      if (run->rupture) PetscCall(FsiRuptureHistory(run->rupture, &n, &u_sum, &nsolves));
+      PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, run->comm));
+      PetscReal *buf;
+      PetscCall(PetscCalloc1(n + 1, &buf));
+      if (u_sum) PetscCall(PetscArraycpy(buf, u_sum, n));
+      ns = nsolves ? *nsolves : 0;
+      PetscCall(FsiCheckpointReals(ck, "rupture_u_sum", n, buf));
+      PetscCall(FsiCheckpointInts(ck, "rupture_nsolves", 1, &ns));
+      if (reading && u_sum) {
+        PetscCall(PetscArraycpy(u_sum, buf, n));
+        *nsolves = ns;
+      }
+      PetscCall(PetscFree(buf));
+      const PetscInt nr = (PetscInt)(sizeof(FsiRuptureResult) / sizeof(PetscReal));
+      PetscCall(FsiCheckpointReals(ck, "rupture_peak", nr, (PetscReal *)&run->rupture_peak));
+      PetscCall(FsiCheckpointReals(ck, "rupture_peak_time", 6, run->rupture_peak_time));
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteCheckpoint(FsiRun run)
+{
+  char           dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN];
+  FsiCheckpoint  ck;
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  PetscCall(PetscSNPrintf(dir, sizeof dir, "%s/checkpoints", run->c.output_dir));
+  if (run->rank == 0) PetscCall(FsiMakeDirectory(dir));
+  PetscCall(PetscSNPrintf(path, sizeof path, "%s/step_%06d.chk", dir, (int)run->steps));
+  PetscCall(FsiCheckpointCreate(run->comm, path, &ck));
+  PetscCall(CheckpointIO(run, &ck));
+  PetscCall(FsiCheckpointClose(&ck));
+  PetscCall(FsiCheckpointPrune(run->comm, dir, (long)run->steps, run->checkpoint_keep));
+  PetscCall(PetscTime(&t1));
+  run->prob->timers.output += t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ReadCheckpoint(FsiRun run)
+{
+  char          path[PETSC_MAX_PATH_LEN];
+  FsiCheckpoint ck;
+  PetscBool     latest;
+
+  PetscFunctionBeginUser;
+  PetscCheck(!run->c.steady, run->comm, PETSC_ERR_USER_INPUT, "-restart continues a time-dependent run; this one is -steady");
+  PetscCall(PetscStrcmp(run->restart, "latest", &latest));
+  if (latest) {
+    char dir[PETSC_MAX_PATH_LEN];
+    PetscCall(PetscSNPrintf(dir, sizeof dir, "%s/checkpoints", run->c.output_dir));
+    PetscCall(FsiCheckpointLatest(run->comm, dir, path, sizeof path));
+    PetscCheck(path[0], run->comm, PETSC_ERR_USER_INPUT, "-restart latest: no checkpoint in %s", dir);
+  } else PetscCall(PetscStrncpy(path, run->restart, sizeof path));
+  PetscCall(FsiCheckpointOpen(run->comm, path, &ck));
+  PetscCall(CheckpointIO(run, &ck));
+  PetscCall(FsiCheckpointClose(&ck));
+  PetscCall(PetscStrncpy(run->restart, path, sizeof run->restart));
+  PetscCall(VecCopy(run->U, run->U_old));
+  run->dt_cur = PetscMin(run->dt_cur, run->c.dt); /* -dt may have been lowered for the rest of the run */
+  PetscCall(FsiSchemeRestored(run->scheme));
+  PetscCall(UpdateAverages(run));
+  PetscCall(PetscPrintf(run->comm, "restart from %s: step %d, t = %.10g s, dt %g s\n", path, (int)run->steps, (double)run->t, (double)run->dt_cur));
+  PetscFunctionReturn(0);
+}
+
+/* ---------- the time loop ---------- */
+/* Is the accepted state U a valid one?  A converged solve can still be a diverging run:
+ * non-finite values, a runaway displacement, a folded mesh. */
+static PetscErrorCode CheckAccepted(FsiRun run, FsiStepStats *st)
+{
+  PetscReal umax;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecNorm(run->U, NORM_INFINITY, &umax));
+  if (PetscIsInfOrNanReal(umax)) {
+    st->converged = PETSC_FALSE;
+    PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "non-finite values in the solution"));
+  } else if (run->prob->layout->active[FSI_FIELD_XI]) {
+    PetscReal dmax, at[2];
+    PetscBool admissible;
+    PetscCall(FsiProblemMaxDisplacement(run->prob, run->U, &dmax));
+    PetscCall(FsiProblemCheckAdmissible(run->prob, run->U, &admissible, at));
+    if (dmax > run->max_displacement_allowed) {
+      st->converged = PETSC_FALSE;
+      PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "the displacement reached %.3e m, beyond -fail_max_displacement %.3e m: the scheme diverges", (double)dmax, (double)run->max_displacement_allowed));
+    } else if (!admissible) {
+      st->converged = PETSC_FALSE;
+      PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "a cell near (%g, %g) is inverted (J <= 0) with displacements up to %.3e m: the motion folded the mesh", (double)at[0], (double)at[1], (double)dmax));
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The end of the next step from t: on the grid k dt while the step is the nominal one (so
+ * that t hits the output times exactly), t + dt_cur after a cut; never past t_final. */
+static PetscReal NextTime(const FsiRun run)
+{
+  const PetscReal dt = run->c.dt, T = run->c.t_final, t = run->t;
+  PetscReal       t_new;
+  const PetscReal k = round(t / dt);
+  if (run->dt_cur == dt && PetscAbsReal(t - k * dt) <= 1e-9 * dt) t_new = (k + 1) * dt;
+  else t_new = t + run->dt_cur;
+  if (t_new > T - 1e-6 * dt) t_new = T; /* no sliver of a step at the end */
+  return t_new;
 }
 
 PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
 {
-  FsiCase     *c    = &run->c;
-  FsiProblem   prob = run->prob;
-  PetscInt     nsteps;
-  FsiStepStats st;
+  FsiCase       *c    = &run->c;
+  FsiProblem     prob = run->prob;
+  FsiStepStats   st;
+  PetscReal      t_begin;
+  PetscLogDouble wall_begin;
 
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&run->t_start));
   PetscCall(FsiLayoutView(prob->layout));
-  PetscCall(OpenOutputs(run));
-  PetscCall(FsiProblemInitialState(prob, run->U));
-  PetscCall(VecCopy(run->U, run->U_old));
-  nsteps = c->steady ? 1 : (PetscInt)PetscCeilReal(c->t_final / c->dt - 1e-9);
-  run->t = 0;
   PetscCall(PetscMemzero(&st, sizeof st));
-  if (!c->steady) {
-    PetscCall(FsiProblemSetStep(prob, run->U_old, 0, c->dt));
-    PetscCall(UpdateAverages(run));
-    PetscCall(Measure(run));
-    PetscCall(WriteSeriesRow(run, 0, 0, &st, 0));
-    PetscCall(WriteSnapshot(run));
-  }
-  for (PetscInt step = 1; step <= nsteps; step++) {
-    PetscLogDouble t0, t1;
-    PetscReal      t_new = c->steady ? c->t_final : PetscMin(step * c->dt, c->t_final);
-    PetscReal      dt    = c->steady ? c->dt : t_new - run->t;
-    PetscCall(PetscTime(&t0));
-    PetscCall(FsiSchemeStep(run->scheme, run->U_old, run->U, t_new, dt, &st));
-    if (st.converged) {
-      /* a converged state can still be a diverging run: non-finite values or a runaway displacement */
-      PetscReal umax;
-      PetscCall(VecNorm(run->U, NORM_INFINITY, &umax));
-      if (PetscIsInfOrNanReal(umax)) {
-        st.converged = PETSC_FALSE;
-        PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "non-finite values in the solution"));
-      } else if (run->prob->layout->active[FSI_FIELD_XI]) {
-        PetscReal dmax, at[2];
-        PetscBool admissible;
-        PetscCall(FsiProblemMaxDisplacement(run->prob, run->U, &dmax));
-        PetscCall(FsiProblemCheckAdmissible(run->prob, run->U, &admissible, at));
-        if (dmax > run->max_displacement_allowed) {
-          st.converged = PETSC_FALSE;
-          PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "the displacement reached %.3e m, beyond -fail_max_displacement %.3e m: the scheme diverges", (double)dmax, (double)run->max_displacement_allowed));
-        } else if (!admissible) {
-          st.converged = PETSC_FALSE;
-          PetscCall(PetscSNPrintf(st.reason, sizeof st.reason, "a cell near (%g, %g) is inverted (J <= 0) with displacements up to %.3e m: the motion folded the mesh", (double)at[0], (double)at[1], (double)dmax));
-        }
-      }
+  run->t      = 0;
+  run->dt_cur = c->dt;
+  if (run->restart[0]) {
+    PetscCall(ReadCheckpoint(run));
+    PetscCall(OpenOutputs(run, run->series_offset));
+  } else {
+    PetscCall(OpenOutputs(run, 0));
+    PetscCall(FsiProblemInitialState(prob, run->U));
+    PetscCall(VecCopy(run->U, run->U_old));
+    if (!c->steady) {
+      PetscCall(FsiProblemSetStep(prob, run->U_old, 0, c->dt));
+      PetscCall(UpdateAverages(run));
+      PetscCall(Measure(run));
+      PetscCall(WriteSeriesRow(run, 0, 0, &st, 0));
+      PetscCall(WriteSnapshot(run));
     }
+  }
+  t_begin = run->t;
+  PetscCall(PetscTime(&wall_begin));
+  for (;;) {
+    PetscLogDouble t0, t1;
+    const PetscReal t_old = run->t;
+    PetscReal       t_new, dt;
+    if (c->steady) {
+      if (run->steps == 1) break;
+      t_new = c->t_final;
+      dt    = c->dt;
+    } else {
+      if (t_old >= c->t_final - 1e-6 * c->dt) break;
+      t_new = NextTime(run);
+      dt    = t_new - t_old;
+    }
+    const PetscInt step = run->steps + 1;
+    PetscCall(PetscTime(&t0));
+    PetscCall(PetscMemzero(&st, sizeof st));
+    PetscCall(FsiSchemeStep(run->scheme, run->U_old, run->U, t_new, dt, &st));
+    if (st.converged) PetscCall(CheckAccepted(run, &st));
     if (!st.converged) {
+      PetscCall(PetscTime(&t1));
+      run->rejections++;
+      run->successes = 0;
+      if (!c->steady) PetscCall(WriteRejectionRow(run, step, t_new, dt, &st, t1 - t0));
+      const PetscBool can_cut = (PetscBool)(!c->steady && !st.fatal && dt > run->dt_min * (1 + 1e-9));
+      if (can_cut) {
+        run->dt_cur = PetscMax(run->dt_min, dt * run->dt_cut);
+        PetscCall(PetscFPrintf(run->comm, stderr, "stenofsi: step %d from t = %.6g s with dt = %.4g s rejected (%s): retrying with dt = %.4g s\n", (int)step, (double)t_old, (double)dt, st.reason, (double)run->dt_cur));
+        continue;
+      }
       run->failed      = PETSC_TRUE;
       run->failed_step = step;
       run->failed_time = t_new;
-      PetscCall(PetscSNPrintf(run->reason, sizeof run->reason, "step %d at t = %.6g s failed: %s", (int)step, (double)t_new, st.reason));
+      if (!c->steady && !st.fatal)
+        PetscCall(PetscSNPrintf(run->reason, sizeof run->reason, "step %d from t = %.6g s failed at the smallest step dt = %.4g s (-dt_min %.4g s): %s", (int)step, (double)t_old, (double)dt, (double)run->dt_min, st.reason));
+      else PetscCall(PetscSNPrintf(run->reason, sizeof run->reason, "step %d at t = %.6g s failed: %s", (int)step, (double)t_new, st.reason));
       PetscCall(PetscFPrintf(run->comm, stderr, "stenofsi: %s\n", run->reason));
       break;
     }
+    /* accepted */
     run->coupling_total += st.coupling_iterations;
     run->coupling_max = PetscMax(run->coupling_max, st.coupling_iterations);
     if (run->prob->layout->active[FSI_FIELD_V]) PetscCall(FsiProblemAcceptStep(run->prob, run->U));
@@ -617,26 +986,40 @@ PetscErrorCode FsiRunExecute(FsiRun run, PetscInt *status)
     run->newton_total += st.newton_iterations;
     run->newton_max = PetscMax(run->newton_max, st.newton_iterations);
     run->factorizations += st.factorizations;
+    if (!c->steady && dt >= run->dt_cur * (1 - 1e-12)) { /* a full step of the current size */
+      run->successes++;
+      if (run->dt_cur < c->dt && run->successes >= 2) {
+        run->dt_cur    = PetscMin(c->dt, run->dt_cur * run->dt_growth);
+        run->successes = 0;
+      }
+    }
     PetscCall(UpdateAverages(run));
     PetscCall(Measure(run));
-    if (run->zp.enabled && !run->zone_detected && t_new >= run->zp.t0 - 0.5 * dt) PetscCall(DetectZone(run));
+    if (run->zp.enabled && !run->zone_detected && t_new >= run->zp.t0 - 1e-6 * c->dt) PetscCall(DetectZone(run));
     if (run->zone_detected && run->rupture) PetscCall(RuptureStep(run, step));
     PetscCall(PetscTime(&t1));
     PetscCall(WriteSeriesRow(run, step, dt, &st, t1 - t0));
-    if (c->steady || SnapshotDue(c, step, nsteps, t_new, dt)) {
+    const PetscBool last = (PetscBool)(c->steady || t_new >= c->t_final - 1e-6 * c->dt);
+    if (SnapshotDue(c, step, last, t_old, t_new)) {
       PetscCall(WriteSnapshot(run));
       if (run->rupture) PetscCall(WriteZoneSnapshot(run));
     }
     PetscCall(VecCopy(run->U, run->U_old));
+    if (!c->steady && (last || (run->checkpoint_every > 0 && run->steps % run->checkpoint_every == 0))) PetscCall(WriteCheckpoint(run));
     if (!c->quiet && run->rank == 0) {
-      char            eta[32], el[32];
-      PetscLogDouble  now;
+      char           eta[32], el[32];
+      PetscLogDouble now;
       PetscCall(PetscTime(&now));
-      const double per = (now - run->t_start) / step;
-      FormatDuration(per * (nsteps - step), eta, sizeof eta);
+      const double rate = (run->t - t_begin) / PetscMax(now - wall_begin, 1e-9); /* simulated s per wall s */
+      FormatDuration(c->steady ? 0 : (c->t_final - run->t) / PetscMax(rate, 1e-300), eta, sizeof eta);
       FormatDuration(now - run->t_start, el, sizeof el);
-      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "step %4d/%d  t = %8.4f s  newton %2d  |F| %.2e  %6.3f s/step  elapsed %s  ETA %s\n", (int)step, (int)nsteps, (double)t_new, (int)st.newton_iterations, (double)st.residual, (double)(t1 - t0), el, eta));
+      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "step %4d  t = %8.4f / %g s  dt %.3g  newton %2d  |F| %.2e  %6.3f s/step  elapsed %s  ETA %s\n", (int)step, (double)t_new, (double)c->t_final, (double)dt, (int)st.newton_iterations, (double)st.residual, (double)(t1 - t0), el, eta));
     }
+  }
+  if (run->failed && !c->steady) {
+    /* the last good state, so that a run with other settings can go on from it */
+    PetscCall(VecCopy(run->U_old, run->U));
+    PetscCall(WriteCheckpoint(run));
   }
   if (run->series) fclose(run->series);
   run->series = NULL;
@@ -658,6 +1041,7 @@ PetscErrorCode FsiRunDestroy(FsiRun *run)
   if (r->zone_detected) PetscCall(FsiZoneDestroy(&r->zone));
   for (int k = 0; k < 3; k++) PetscCall(PetscFree(r->zone_cellfield[k]));
   PetscCall(PetscFree3(r->zone_u, r->zone_u_mean, r->zone_smax));
+  PetscCall(PetscFree2(r->zone_mu_bar_t0, r->zone_speed_bar_t0));
   PetscCall(FsiVtuSeriesDestroy(&r->zone_vtu));
   PetscCall(PetscFree4(r->cell_mu_bar, r->cell_speed_bar, r->node_mu_bar, r->node_speed_bar));
   PetscCall(FsiSchemeDestroy(&r->scheme));

@@ -1,5 +1,11 @@
 # Tests: each program prints one line per check and exits 1 on failure.
 test_env = ['OMPI_ALLOW_RUN_AS_ROOT=1', 'OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1', 'OMPI_MCA_rmaps_base_oversubscribe=1']
+sanitized = get_option('b_sanitize') != 'none'
+if sanitized
+  # every sanitizer report is fatal; leaks are valgrind's test (LeakSanitizer would report
+  # Open MPI's own allocations), run in the plain build
+  test_env += ['ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:exitcode=99', 'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=98']
+endif
 
 test_element = executable('test_element', 'test_element.c', dependencies : stenofsi_dep)
 test('element', test_element, suite : 'unit', env : test_env)
@@ -17,7 +23,7 @@ test_jacobian = executable('test_jacobian', 'test_jacobian.c', dependencies : st
 test('jacobian_fd', test_jacobian, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
 
 test('paper_rigid', python, args : [files('test_paper_rigid.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
-test('cli', python, args : [files('test_cli.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)
+test('cli', python, args : [files('test_cli.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 300, depends : stenofsi_exe)
 test('mpi_rigid', python, args : [files('test_mpi.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe, is_parallel : false)
 
 test_wall = executable('test_wall', 'test_wall.c', dependencies : stenofsi_dep)
@@ -34,3 +40,7 @@ test('history', test_history, suite : 'unit', env : test_env)
 test_zone_rupture = executable('test_zone_rupture', 'test_zone_rupture.c', dependencies : stenofsi_dep)
 test('zone_rupture', test_zone_rupture, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
 test('modified_carreau_breakdown', python, args : [files('test_breakdown.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe)
+test('restart_recovery', python, args : [files('test_restart.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
+if not sanitized
+  test('valgrind_leaks', python, args : [files('test_valgrind.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
+endif

@@ -35,8 +35,11 @@ t_stop = float(m.group(1)) if m else -1
 check('the breakdown time lies in [6.0, 6.9] s', 6.0 <= t_stop <= 6.9, t_stop)
 s = json.load(open(os.path.join(out, 'summary.json')))
 check('summary status failed, with the reason', s['status'] == 'failed' and 'breaks down' in s.get('reason', ''))
-rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
-check('series.csv holds every step before the breakdown, once', len(rows) == s['steps'] + 1 and abs(float(rows[-1]['t']) - (t_stop - 0.1)) < 1e-9, '%d rows, last t = %s' % (len(rows), rows[-1]['t']))
+allrows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
+rows = [x for x in allrows if x['accepted'] == '1']
+tried = [x for x in allrows if x['accepted'] == '0']
+check('series.csv holds every step before the breakdown, once', len(rows) == s['steps'] + 1 and [int(x['step']) for x in rows] == list(range(s['steps'] + 1)) and abs(float(rows[-1]['t']) - (t_stop - 0.1)) < 1e-9, '%d rows, last t = %s' % (len(rows), rows[-1]['t']))
+check('the breakdown is not retried with a smaller step: one rejected attempt, at the breakdown time', len(tried) == 1 and abs(float(tried[0]['t']) - t_stop) < 1e-9, '%d attempts' % len(tried))
 pvd = open(os.path.join(out, 'fields.pvd')).read()
 files = re.findall(r'file="([^"]+)"', pvd)
 check('the PVD index lists existing snapshots', len(files) >= 2 and all(os.path.exists(os.path.join(out, f)) for f in files), '%d snapshots' % len(files))

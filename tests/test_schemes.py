@@ -60,7 +60,7 @@ if len(diff) == 2:
         check('%s: |partitioned - monolithic| / |monolithic| at dt = 0.01 s <= 0.1' % q, d1 <= 0.1, '%.3e' % d1)
         check('%s: the difference shrinks like dt (ratio at dt/2 in [0.3, 0.65])' % q, 0.3 <= d2 / d1 <= 0.65, '%.3f' % (d2 / d1))
 
-rc, err, s, rows, text = run('paper_soft_wall.opts', 'soft_explicit', ['-scheme', 'partitioned', '-coupling', 'explicit', '-t_final', '0.3'])
+rc, err, s, rows, text = run('paper_soft_wall.opts', 'soft_explicit', ['-scheme', 'partitioned', '-coupling', 'explicit', '-t_final', '0.3', '-dt_min', '0.01'])
 check('soft wall, explicit partitioned: nonzero exit', rc != 0, 'exit %d' % rc)
 check('soft wall, explicit partitioned: status failed in summary.json', s is not None and s['status'] == 'failed')
 check('soft wall, explicit partitioned: the failed step and time are reported', s is not None and s.get('failed_step', 0) > 0 and 'step' in s.get('reason', ''), (s or {}).get('reason', ''))

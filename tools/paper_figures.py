@@ -118,7 +118,7 @@ def main():
     out, pngdir = a.out, a.png_dir or a.out
     os.makedirs(pngdir, exist_ok=True)
     summary = json.load(open(os.path.join(out, 'summary.json')))
-    rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
+    rows = [r for r in csv.DictReader(open(os.path.join(out, 'series.csv'))) if r.get('accepted', '1') == '1']
     snaps = snapshots(out)
     made = []
     for t in [float(x) for x in a.times.split(',')]:

@@ -17,11 +17,12 @@ def run(case, out, options, quiet=True):
     return r.returncode, time.time() - t0, r.stderr
 
 
-def series(out):
+def series(out, rejected=False):
+    """The rows of series.csv: the accepted steps (and the rejected attempts if asked)."""
     path = os.path.join(out, 'series.csv')
     if not os.path.exists(path):
         return []
-    return list(csv.DictReader(open(path)))
+    return [r for r in csv.DictReader(open(path)) if rejected or r.get('accepted', '1') == '1']
 
 
 def summary(out):

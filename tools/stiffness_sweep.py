@@ -51,7 +51,7 @@ def cell(f, dt):
     row = {'factor': f, 'dt': dt}
     for name, opts in schemes:
         out = os.path.join(a.out, '%s_f%g_dt%g_%s' % (a.case, f, dt, name))
-        o = base + stiffness(f) + opts + ['-dt', '%g' % dt, '-t_final', '%g' % (a.steps * dt), '-mesh_size_factor', '%g' % mesh_factor, '-output_every', '0', '-output_times', '']
+        o = base + stiffness(f) + opts + ['-dt', '%g' % dt, '-dt_min', '%g' % dt, '-t_final', '%g' % (a.steps * dt), '-mesh_size_factor', '%g' % mesh_factor, '-output_every', '0', '-output_times', '']
         rc, wall, err = sr.run(case, out, o)
         s = sr.summary(out)
         if s is None:

@@ -1,11 +1,20 @@
 #!/usr/bin/python3
-"""Print the test results of a meson test log as one line, 'N passed, N failed' (last line)."""
+"""Print the test results of meson test logs as one line, 'N passed, N failed' (last line).
+usage: test_summary.py LOG.json [LOG.json ...]   (several logs: one total, e.g. the plain and
+the sanitized build)"""
 import json
 import sys
 
 passed = failed = skipped = 0
 names = []
-with open(sys.argv[1]) as f:
+for path in sys.argv[1:]:
+    try:
+        f = open(path)
+    except OSError:
+        print('no test log %s (the build failed?)' % path)
+        failed += 1
+        continue
+    tag = '' if len(sys.argv) == 2 else ' [%s]' % path.split('/')[0]
     for line in f:
         line = line.strip()
         if not line:
@@ -18,7 +27,7 @@ with open(sys.argv[1]) as f:
             skipped += 1
         else:
             failed += 1
-            names.append(r.get('name', '?'))
+            names.append(r.get('name', '?') + tag)
 if names:
     print('failed tests: ' + ', '.join(names))
 if skipped:

@@ -26,6 +26,9 @@ PetscErrorCode FsiVtuSeriesCreate(const char *dir, const char *basename, FsiVtuS
 /* Write one snapshot (point fields, cell fields and a cell field "region") of the given
  * cells (all when cells is NULL) and update the .pvd index. */
 PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, PetscInt ncells, const PetscInt *cells, PetscInt nfields, const FsiVtuField *fields, PetscInt ncell_fields, const FsiVtuField *cell_fields);
+/* A restart: the series holds the first n snapshots (at times[n]) of an earlier run; the
+ * .pvd index is rewritten to list exactly those. */
+PetscErrorCode FsiVtuSeriesRestore(FsiVtuSeries *s, PetscInt n, const PetscReal *times);
 PetscErrorCode FsiVtuSeriesDestroy(FsiVtuSeries *s);
 /* Write a single VTU file for a subset of cells (cells[ncells], or all when cells is NULL). */
 PetscErrorCode FsiVtuWrite(const char *path, FsiMesh mesh, PetscInt ncells, const PetscInt *cells, PetscInt nfields, const FsiVtuField *fields, PetscInt ncell_fields, const FsiVtuField *cell_fields);
@@ -50,5 +53,7 @@ PetscErrorCode FsiJsonClose(FsiJson *j); /* renames the temporary file into plac
 
 /* Create the directory and its parents (rank 0); an error if it cannot be written. */
 PetscErrorCode FsiMakeDirectory(const char *dir);
+/* Check, without creating anything, that dir exists as a writable directory or could be created. */
+PetscErrorCode FsiCheckOutputDirectory(const char *dir);
 
 #endif

@@ -12,16 +12,28 @@ typedef struct {
   PetscReal residual0, residual, tolerance; /* scaled max norms of the (monolithic) residual */
   PetscReal interface_residual;             /* partitioned: relative interface displacement change */
   PetscBool converged;
+  PetscBool fatal; /* not a matter of the step size (the model's validity ended): do not retry */
   char      reason[256];
   PetscInt  nhistory; /* scaled residual of each Newton residual evaluation */
   PetscReal history[64];
 } FsiStepStats;
 
 typedef struct _n_FsiScheme *FsiScheme;
+/* The scheme's own state between steps, for checkpoints: vectors and scalars it keeps
+ * (scaling, predictor or mesh-velocity history).  `restored` is called after they were
+ * overwritten from a checkpoint. */
+typedef struct {
+  PetscInt   nvec, nreal;
+  Vec       *vec[4];
+  PetscReal *real[8];
+} FsiSchemeState;
+
 typedef struct {
   const char *name;
   PetscErrorCode (*setup)(FsiScheme);
   PetscErrorCode (*step)(FsiScheme, Vec U_old, Vec U, PetscReal t_new, PetscReal dt, FsiStepStats *);
+  PetscErrorCode (*state)(FsiScheme, FsiSchemeState *);
+  PetscErrorCode (*restored)(FsiScheme);
   PetscErrorCode (*destroy)(FsiScheme);
 } FsiSchemeOps;
 
@@ -37,6 +49,8 @@ extern const FsiSchemeOps FsiSchemePartitioned;
 PetscErrorCode FsiSchemeCreate(FsiProblem prob, const char *name, FsiScheme *scheme);
 PetscErrorCode FsiSchemeStep(FsiScheme scheme, Vec U_old, Vec U, PetscReal t_new, PetscReal dt, FsiStepStats *stats);
 PetscErrorCode FsiSchemeDestroy(FsiScheme *scheme);
+PetscErrorCode FsiSchemeGetState(FsiScheme scheme, FsiSchemeState *state);
+PetscErrorCode FsiSchemeRestored(FsiScheme scheme);
 
 /* Newton scaling of a problem from its Jacobian (newton.h): uscale_j = 1/s(field j),
  * fscale_i = 1/(max_j |J_ij| s(nat(i))) over the columns j of row i's own field nat(i)

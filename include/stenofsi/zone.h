@@ -77,6 +77,8 @@ PetscErrorCode FsiRuptureSolve(FsiRupture r, const PetscScalar *u, const PetscSc
 PetscErrorCode FsiRuptureNodalFields(FsiRupture r, PetscReal *u, PetscReal *u_mean, PetscReal *smax);
 /* Errors against an exact displacement (verification): L2 and H1-seminorm. */
 PetscErrorCode FsiRuptureErrors(FsiRupture r, PetscErrorCode (*exact)(void *, const PetscReal[2], PetscReal[2], PetscReal[2][2]), void *ctx, PetscReal *l2, PetscReal *h1);
+/* The time-average accumulators (for checkpoints): [2 * nnodes_of_zone] sums and the count. */
+PetscErrorCode FsiRuptureHistory(FsiRupture r, PetscInt *n, PetscReal **u_sum, PetscInt **nsolves);
 PetscErrorCode FsiRuptureDestroy(FsiRupture *r);
 
 #endif

@@ -265,6 +265,12 @@ PetscErrorCode FsiLayoutCreate(MPI_Comm comm, FsiMesh mesh, const FsiMeshPartiti
     PetscCall(PetscStrncpy(L->traction_name[i], opt->traction[i], FSI_NAME_LEN));
   }
   if (has_fluid) PetscCall(CheckFluidBoundary(mesh, L->roles));
+  if (has_solid) {
+    /* a quasi-static wall held nowhere has rigid motions: a singular problem */
+    PetscBool held = PETSC_FALSE;
+    for (PetscInt n = 0; n < mesh->nnodes && !held; n++) held = (PetscBool)((mesh->node_kinds[n] & (1 << FSI_REGION_SOLID)) && (L->roles[n] & (FSI_ROLE_WALL_FIXED | FSI_ROLE_DIRICHLET)));
+    PetscCheck(held, comm, PETSC_ERR_USER_INPUT, "mesh %s: the solid is held nowhere (name its clamped boundary \"wall_fixed\" with a physical curve)", mesh->source);
+  }
 
   PetscCall(NumberDofs(L, phs_node));
   PetscCall(PetscFree(phs_node));

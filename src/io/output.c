@@ -24,6 +24,30 @@ PetscErrorCode FsiMakeDirectory(const char *dir)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiCheckOutputDirectory(const char *dir)
+{
+  char        path[PETSC_MAX_PATH_LEN];
+  struct stat sb;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrncpy(path, dir, sizeof path));
+  /* the directory itself, or the nearest ancestor that exists, must be a writable directory */
+  for (;;) {
+    if (stat(path, &sb) == 0) {
+      PetscCheck(S_ISDIR(sb.st_mode), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "output directory %s cannot be created: %s is not a directory", dir, path);
+      PetscCheck(access(path, W_OK | X_OK) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "output directory %s cannot be written: %s: %s", dir, path, strerror(errno));
+      break;
+    }
+    PetscCheck(errno == ENOENT, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "output directory %s cannot be created: %s: %s", dir, path, strerror(errno));
+    char *slash = strrchr(path, '/');
+    if (!slash) break; /* a relative path: the working directory is checked by the write */
+    if (slash == path) slash[1] = 0;
+    else *slash = 0;
+    if (!strcmp(path, "/")) break;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* ---------- base64 ---------- */
 typedef struct {
   FILE         *f;
@@ -181,27 +205,46 @@ static PetscErrorCode WritePvd(FsiVtuSeries *s)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode Reserve(FsiVtuSeries *s, PetscInt need)
+{
+  PetscFunctionBeginUser;
+  if (need <= s->cap) PetscFunctionReturn(0);
+  PetscInt   cap = PetscMax(need, s->cap ? 2 * s->cap : 64);
+  PetscReal *times;
+  char(*files)[FSI_NAME_LEN];
+  PetscCall(PetscMalloc1(cap, &times));
+  PetscCall(PetscMalloc1(cap, &files));
+  if (s->n) {
+    PetscCall(PetscArraycpy(times, s->times, s->n));
+    PetscCall(PetscMemcpy(files, s->files, sizeof(*files) * s->n));
+  }
+  PetscCall(PetscFree(s->times));
+  PetscCall(PetscFree(s->files));
+  s->times = times;
+  s->files = files;
+  s->cap   = cap;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiVtuSeriesRestore(FsiVtuSeries *s, PetscInt n, const PetscReal *times)
+{
+  PetscFunctionBeginUser;
+  PetscCall(Reserve(s, n));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscCall(PetscSNPrintf(s->files[i], FSI_NAME_LEN, "%s_%06d.vtu", s->basename, (int)i));
+    s->times[i] = times[i];
+  }
+  s->n = n;
+  PetscCall(WritePvd(s));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiVtuSeriesWrite(FsiVtuSeries *s, FsiMesh mesh, PetscReal t, PetscInt ncells, const PetscInt *cells, PetscInt nfields, const FsiVtuField *fields, PetscInt ncell_fields, const FsiVtuField *cell_fields)
 {
   char path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
-  if (s->n == s->cap) {
-    PetscInt   cap = s->cap ? 2 * s->cap : 64;
-    PetscReal *times;
-    char(*files)[FSI_NAME_LEN];
-    PetscCall(PetscMalloc1(cap, &times));
-    PetscCall(PetscMalloc1(cap, &files));
-    if (s->n) {
-      PetscCall(PetscArraycpy(times, s->times, s->n));
-      PetscCall(PetscMemcpy(files, s->files, sizeof(*files) * s->n));
-    }
-    PetscCall(PetscFree(s->times));
-    PetscCall(PetscFree(s->files));
-    s->times = times;
-    s->files = files;
-    s->cap   = cap;
-  }
+  PetscCall(Reserve(s, s->n + 1));
   /* a snapshot at the same time as the last one replaces it (restart) */
   if (s->n && s->times[s->n - 1] >= t) s->n--;
   PetscCall(PetscSNPrintf(s->files[s->n], FSI_NAME_LEN, "%s_%06d.vtu", s->basename, (int)s->n));

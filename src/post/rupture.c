@@ -413,6 +413,15 @@ PetscErrorCode FsiRuptureErrors(FsiRupture r, PetscErrorCode (*exact)(void *, co
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiRuptureHistory(FsiRupture r, PetscInt *n, PetscReal **u_sum, PetscInt **nsolves)
+{
+  PetscFunctionBeginUser;
+  *n       = 2 * r->nn;
+  *u_sum   = r->u_sum;
+  *nsolves = &r->nsolves;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiRuptureDestroy(FsiRupture *r)
 {
   PetscFunctionBeginUser;

@@ -15,6 +15,7 @@ typedef struct {
   PetscReal t_prev;
   PetscReal t_solved; /* the time the last converged step reached */
   PetscBool have_prev;
+  PetscReal have_prev_real; /* its checkpoint image */
 } Monolithic;
 
 static PetscErrorCode MonolithicSetUp(FsiScheme s)
@@ -57,6 +58,7 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U_old, Vec U, PetscReal t_
     PetscCall(FsiProblemUpdateLaggedViscosity(prob, U_old, t_new, &mu_inf_min));
     if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU && !(mu_inf_min > 0)) {
       st->converged = PETSC_FALSE;
+      st->fatal     = PETSC_TRUE;
       PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "the modified Carreau model breaks down at t = %.6g s: mu_inf,k = %.4g Pa s <= 0 (the model is not defined past this time)", (double)t_new, (double)mu_inf_min));
       PetscFunctionReturn(0);
     }
@@ -118,4 +120,32 @@ static PetscErrorCode MonolithicDestroy(FsiScheme s)
   PetscFunctionReturn(0);
 }
 
-const FsiSchemeOps FsiSchemeMonolithic = {"monolithic", MonolithicSetUp, MonolithicStep, MonolithicDestroy};
+static PetscErrorCode MonolithicState(FsiScheme s, FsiSchemeState *st)
+{
+  Monolithic *m = (Monolithic *)s->data;
+
+  PetscFunctionBeginUser;
+  st->nvec     = 3;
+  st->vec[0]   = &m->uscale;
+  st->vec[1]   = &m->fscale;
+  st->vec[2]   = &m->U_prev;
+  st->nreal    = 4;
+  st->real[0]  = &m->scaled_dt;
+  st->real[1]  = &m->t_prev;
+  st->real[2]  = &m->t_solved;
+  st->real[3]  = &m->have_prev_real;
+  m->have_prev_real = m->have_prev ? 1 : 0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode MonolithicRestored(FsiScheme s)
+{
+  Monolithic *m = (Monolithic *)s->data;
+
+  PetscFunctionBeginUser;
+  m->have_prev = m->have_prev_real > 0.5 ? PETSC_TRUE : PETSC_FALSE;
+  if (m->scaled_dt > 0) PetscCall(FsiNewtonSetScaling(m->newton, m->uscale, m->fscale));
+  PetscFunctionReturn(0);
+}
+
+const FsiSchemeOps FsiSchemeMonolithic = {"monolithic", MonolithicSetUp, MonolithicStep, MonolithicState, MonolithicRestored, MonolithicDestroy};

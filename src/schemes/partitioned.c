@@ -197,6 +197,7 @@ static PetscErrorCode PartitionedStep(FsiScheme s, Vec U_old, Vec U, PetscReal t
     PetscReal mu_inf_min;
     PetscCall(FsiProblemUpdateLaggedViscosity(prob, U_old, t_new, &mu_inf_min));
     if (prob->visc.kind == FSI_VISCOSITY_MODIFIED_CARREAU && !(mu_inf_min > 0)) {
+      st->fatal = PETSC_TRUE;
       PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "the modified Carreau model breaks down at t = %.6g s: mu_inf,k = %.4g Pa s <= 0 (the model is not defined past this time)", (double)t_new, (double)mu_inf_min));
       PetscFunctionReturn(0);
     }
@@ -295,4 +296,31 @@ static PetscErrorCode PartitionedDestroy(FsiScheme s)
   PetscFunctionReturn(0);
 }
 
-const FsiSchemeOps FsiSchemePartitioned = {"partitioned", PartitionedSetUp, PartitionedStep, PartitionedDestroy};
+static PetscErrorCode PartitionedState(FsiScheme s, FsiSchemeState *st)
+{
+  Partitioned *m = (Partitioned *)s->data;
+
+  PetscFunctionBeginUser;
+  st->nvec    = 3;
+  st->vec[0]  = &m->uscale;
+  st->vec[1]  = &m->fscale;
+  st->vec[2]  = &m->W_old;
+  st->nreal   = 1;
+  st->real[0] = &m->scaled_dt;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PartitionedRestored(FsiScheme s)
+{
+  Partitioned *m = (Partitioned *)s->data;
+
+  PetscFunctionBeginUser;
+  if (m->scaled_dt > 0) {
+    PetscCall(FsiBlockSetScaling(m->fluid, m->uscale, m->fscale));
+    PetscCall(FsiBlockSetScaling(m->wall, m->uscale, m->fscale));
+    PetscCall(FsiBlockSetScaling(m->ale, m->uscale, m->fscale));
+  }
+  PetscFunctionReturn(0);
+}
+
+const FsiSchemeOps FsiSchemePartitioned = {"partitioned", PartitionedSetUp, PartitionedStep, PartitionedState, PartitionedRestored, PartitionedDestroy};

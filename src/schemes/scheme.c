@@ -41,6 +41,21 @@ PetscErrorCode FsiSchemeDestroy(FsiScheme *scheme)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiSchemeGetState(FsiScheme scheme, FsiSchemeState *state)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(state, sizeof *state));
+  PetscCall(scheme->ops->state(scheme, state));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiSchemeRestored(FsiScheme scheme)
+{
+  PetscFunctionBeginUser;
+  PetscCall(scheme->ops->restored(scheme));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiProblemResidualCallback(void *ctx, Vec U, Vec F, PetscBool *admissible)
 {
   PetscFunctionBeginUser;

@@ -275,10 +275,33 @@ static void InfoHandler(const char *module, const char *function, char *msg, voi
   if (nt->monitor) PetscPrintf(nt->comm, "    kinsol: %s\n", msg);
 }
 
+/* The name of a KINSOL return flag.  KINGetReturnFlagName returns a malloc'ed string (the
+ * caller frees it) and answers "NONE" for the flags KINSOL 6.4 added last. */
+static const char *FlagName(int flag, char buf[128])
+{
+  const char *known = NULL;
+  switch (flag) {
+  case KIN_SYSFUNC_FAIL: known = "KIN_SYSFUNC_FAIL"; break;
+  case KIN_FIRST_SYSFUNC_ERR: known = "KIN_FIRST_SYSFUNC_ERR (the initial state is inadmissible)"; break;
+  case KIN_REPTD_SYSFUNC_ERR: known = "KIN_REPTD_SYSFUNC_ERR (every trial state was inadmissible: an inverted cell or non-finite residual)"; break;
+  case KIN_VECTOROP_ERR: known = "KIN_VECTOROP_ERR"; break;
+  case KIN_CONTEXT_ERR: known = "KIN_CONTEXT_ERR"; break;
+  default: break;
+  }
+  if (known) snprintf(buf, 128, "%s", known);
+  else {
+    char *name = KINGetReturnFlagName(flag);
+    snprintf(buf, 128, "%s", name ? name : "unknown flag");
+    free(name);
+  }
+  return buf;
+}
+
 #define KinCall(call) \
   do { \
     int flag_ = (call); \
-    PetscCheck(flag_ >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "KINSOL call %s failed with flag %d (%s)", #call, flag_, KINGetReturnFlagName(flag_)); \
+    char name_[128]; \
+    PetscCheck(flag_ >= 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "KINSOL call %s failed with flag %d (%s)", #call, flag_, FlagName(flag_, name_)); \
   } while (0)
 
 PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, FsiMatrixCreateFn create_matrix, void *ctx, FsiTimers *timers, FsiNewton *newton)
@@ -501,16 +524,17 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   /* the final residual: KINSOL's last evaluation is at the returned iterate (an accepted
    * step), and the callback recorded its scaled norm */
   PetscCall(VecDestroy(&F));
+  char name[128];
   admissible  = (PetscBool)(res->nhistory > 0);
   res->fnorm  = admissible ? res->history[res->nhistory - 1] : PETSC_INFINITY;
   if (flag == KIN_INITIAL_GUESS_OK) res->fnorm = res->fnorm0;
   res->converged = (PetscBool)(flag >= 0 && admissible && res->fnorm <= res->tolerance);
   if (res->converged) {
     PetscCall(VecCopy(nt->u_work, U));
-    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "%s", KINGetReturnFlagName(flag)));
+    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "%s", FlagName(flag, name)));
   } else if (flag >= 0)
-    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "Newton stalled (%s) with scaled residual %.3e above the tolerance %.3e", KINGetReturnFlagName(flag), (double)res->fnorm, (double)res->tolerance));
-  else PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "KINSOL failed: %s%s%s", KINGetReturnFlagName(flag), nt->last_message[0] ? ": " : "", nt->last_message));
+    PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "Newton stalled (%s) with scaled residual %.3e above the tolerance %.3e", FlagName(flag, name), (double)res->fnorm, (double)res->tolerance));
+  else PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "KINSOL failed: %s%s%s", FlagName(flag, name), nt->last_message[0] ? ": " : "", nt->last_message));
   PetscFunctionReturn(0);
 }
 

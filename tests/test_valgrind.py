@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""valgrind (memcheck) on short runs: no leak and no memory error whose stack passes through
+the project's own code (src/).  Libraries' own allocations (Open MPI and PETSc inside
+PetscInitialize/PetscFinalize, gmsh) are counted and reported but are not ours to fix.
+Runs: the paper case monolithically through a zone detection, rupture solves and a
+checkpoint; its restart; and the partitioned scheme.
+usage: test_valgrind.py STENOFSI SOURCE_DIR WORK_DIR"""
+import os
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+exe, src, work = sys.argv[1], os.path.realpath(sys.argv[2]), sys.argv[3]
+valgrind = shutil.which('valgrind')
+if not valgrind:
+    print('FAIL valgrind is not installed (tools/install_deps.sh installs it)')
+    sys.exit(1)
+failures = 0
+ours = os.path.join(src, 'src')
+
+
+def check(label, ok, detail=''):
+    global failures
+    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, detail))
+    if not ok:
+        failures += 1
+
+
+def memcheck(label, args):
+    xml = os.path.join(work, 'valgrind_%s.xml' % label)
+    cmd = [valgrind, '--tool=memcheck', '--leak-check=full', '--show-leak-kinds=definite,indirect', '--num-callers=40', '--xml=yes', '--xml-file=' + xml, exe] + args
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    check('%s: the run under valgrind completes' % label, r.returncode == 0, r.stderr.strip()[-300:] if r.returncode else '')
+    if not os.path.exists(xml):
+        check('%s: valgrind wrote its report' % label, False)
+        return
+    root = ET.parse(xml).getroot()
+    project, library, library_bytes = [], 0, 0
+    for e in root.findall('error'):
+        kind = e.findtext('kind')
+        frames = e.find('stack').findall('frame') if e.find('stack') is not None else []
+        # a frame of ours: an absolute directory under src/ holding that file (library debug
+        # info may carry build-relative directories, which are not ours)
+        mine = [f for f in frames if os.path.isabs(f.findtext('dir') or '') and os.path.realpath(f.findtext('dir')).startswith(ours) and os.path.exists(os.path.join(f.findtext('dir'), f.findtext('file') or ''))]
+        nbytes = int(e.findtext('xwhat/leakedbytes') or 0)
+        if mine:
+            # what our innermost frame called: PETSc's (MPI's) own initialisation and
+            # finalisation keep allocations for the process's lifetime
+            callee = frames[frames.index(mine[0]) - 1].findtext('fn') if frames.index(mine[0]) > 0 else ''
+            if callee in ('PetscInitialize', 'PetscFinalize'):
+                mine = []
+        if mine:
+            where = '%s:%s %s' % (mine[0].findtext('file'), mine[0].findtext('line'), mine[0].findtext('fn'))
+            project.append('%s %s (%d bytes)' % (kind, where, nbytes))
+        else:
+            library += 1
+            library_bytes += nbytes
+    for p in project:
+        print('     ' + p)
+    check('%s: no leak or memory error through the project code' % label, not project, '%d found; %d library records (%d bytes) not ours' % (len(project), library, library_bytes))
+    os.remove(xml)
+
+
+out = os.path.join(work, 'valgrind_run')
+shutil.rmtree(out, ignore_errors=True)
+paper = [os.path.join(src, 'cases', 'paper.opts'), '-mesh_size_factor', '4', '-output_dir', out, '-quiet', '-output_every', '1', '-zone_t0', '0.01']
+memcheck('monolithic', paper + ['-t_final', '0.03'])
+memcheck('restart', paper + ['-t_final', '0.04', '-restart', 'latest'])
+shutil.rmtree(out, ignore_errors=True)
+memcheck('partitioned', paper + ['-t_final', '0.02', '-scheme', 'partitioned', '-coupling', 'implicit'])
+shutil.rmtree(out, ignore_errors=True)
+sys.exit(1 if failures else 0)
