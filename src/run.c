@@ -641,6 +641,7 @@ static PetscErrorCode CheckpointIO(FsiRun run, FsiCheckpoint *ck)
   const PetscInt  nc = prob->mesh->ncells, np = run->c.nprobes;
   PetscMPIInt     size;
   PetscLogDouble  now;
+  PetscInt        vtu_n = run->vtu.n, zone_vtu_n = run->zone_vtu.n;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(run->comm, &size));
@@ -658,48 +659,26 @@ static PetscErrorCode CheckpointIO(FsiRun run, FsiCheckpoint *ck)
     PetscCheck(ident[3] == np, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s has %d probes, this run %d: keep -probes as they were", ck->path, (int)ident[3], (int)np);
   }
   {
-    FsiTimers *tm       = &prob->timers;
-    PetscReal  clock[13] = {run->t, run->dt_cur, now - run->t_start, run->zone_time, run->max_disp, run->max_disp_time, run->max_speed, run->max_speed_time, tm->assembly, tm->factorization, tm->solve, tm->output, h ? h->min_mu_inf_k : 0};
-    PetscCall(FsiCheckpointReals(ck, "clock", 13, clock));
+    /* scalars, by address: the same list is written and read */
+    FsiTimers *tm      = &prob->timers;
+    PetscReal  elapsed = now - run->t_start, dummy_real = 0;
+    PetscInt   zone_detected = run->zone_detected, dummy_int = 0;
+    PetscReal *reals[] = {&run->t, &run->dt_cur, &elapsed, &run->zone_time, &run->max_disp, &run->max_disp_time, &run->max_speed, &run->max_speed_time, &tm->assembly, &tm->factorization, &tm->solve, &tm->output, h ? &h->min_mu_inf_k : &dummy_real};
+    PetscInt  *ints[]  = {&run->steps, &run->newton_total, &run->newton_max, &run->factorizations, &run->snapshots, &run->coupling_total, &run->coupling_max, &run->successes, &run->rejections, &zone_detected, &run->rupture_solves, &vtu_n, &zone_vtu_n, h ? &h->k : &dummy_int, h ? &h->head : &dummy_int};
+    const PetscInt nr = PETSC_STATIC_ARRAY_LENGTH(reals), ni = PETSC_STATIC_ARRAY_LENGTH(ints);
+    PetscReal      rbuf[PETSC_STATIC_ARRAY_LENGTH(reals)];
+    PetscInt       ibuf[PETSC_STATIC_ARRAY_LENGTH(ints)];
+    for (PetscInt k = 0; k < nr; k++) rbuf[k] = *reals[k];
+    for (PetscInt k = 0; k < ni; k++) ibuf[k] = *ints[k];
+    PetscCall(FsiCheckpointReals(ck, "clock", nr, rbuf));
+    /* checked before anything is overwritten: no output file has been touched yet */
+    if (reading) PetscCheck(run->c.t_final > rbuf[0] + 1e-9 * run->c.dt, run->comm, PETSC_ERR_USER_INPUT, "-t_final (%g s) is not after the checkpoint's time %g s: nothing to continue", (double)run->c.t_final, (double)rbuf[0]);
+    PetscCall(FsiCheckpointInts(ck, "counters", ni, ibuf));
     if (reading) {
-      PetscCheck(run->c.t_final > clock[0] + 1e-9 * run->c.dt, run->comm, PETSC_ERR_USER_INPUT, "-t_final (%g s) is not after the checkpoint's time %g s: nothing to continue", (double)run->c.t_final, (double)clock[0]);
-      run->t              = clock[0];
-      run->dt_cur         = clock[1];
-      run->t_start        = now - clock[2];
-      run->zone_time      = clock[3];
-      run->max_disp       = clock[4];
-      run->max_disp_time  = clock[5];
-      run->max_speed      = clock[6];
-      run->max_speed_time = clock[7];
-      tm->assembly        = clock[8];
-      tm->factorization   = clock[9];
-      tm->solve           = clock[10];
-      tm->output          = clock[11];
-      if (h) h->min_mu_inf_k = clock[12];
-    }
-  }
-  PetscInt vtu_n = run->vtu.n, zone_vtu_n = run->zone_vtu.n;
-  {
-    PetscInt counters[15] = {run->steps, run->newton_total, run->newton_max, run->factorizations, run->snapshots, run->coupling_total, run->coupling_max, run->successes, run->rejections, run->zone_detected, run->rupture_solves, vtu_n, zone_vtu_n, h ? h->k : 0, h ? h->head : 0};
-    PetscCall(FsiCheckpointInts(ck, "counters", 15, counters));
-    if (reading) {
-      run->steps          = counters[0];
-      run->newton_total   = counters[1];
-      run->newton_max     = counters[2];
-      run->factorizations = counters[3];
-      run->snapshots      = counters[4];
-      run->coupling_total = counters[5];
-      run->coupling_max   = counters[6];
-      run->successes      = counters[7];
-      run->rejections     = counters[8];
-      run->zone_detected  = (PetscBool)counters[9];
-      run->rupture_solves = counters[10];
-      vtu_n               = counters[11];
-      zone_vtu_n          = counters[12];
-      if (h) {
-        h->k    = counters[13];
-        h->head = counters[14];
-      }
+      for (PetscInt k = 0; k < nr; k++) *reals[k] = rbuf[k];
+      for (PetscInt k = 0; k < ni; k++) *ints[k] = ibuf[k];
+      run->t_start       = now - elapsed;
+      run->zone_detected = (PetscBool)zone_detected;
     }
   }
   {

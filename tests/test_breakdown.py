@@ -13,20 +13,12 @@ import shutil
 import subprocess
 import sys
 
+from checks import check, finish
+
 exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(work, 'breakdown_test')
 shutil.rmtree(out, ignore_errors=True)
 r = subprocess.run([exe, os.path.join(src, 'cases', 'paper_rigid.opts'), '-fluid_viscosity_model', 'modified_carreau', '-dt', '0.1', '-t_final', '8', '-mesh_size_factor', '3', '-output_every', '10', '-zone', 'false', '-output_dir', out, '-quiet'], capture_output=True, text=True)
-failures = 0
-
-
-def check(label, ok, detail=''):
-    global failures
-    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, detail))
-    if not ok:
-        failures += 1
-
-
 check('nonzero exit', r.returncode != 0, 'exit %d' % r.returncode)
 msg = [l for l in r.stderr.splitlines() if 'breaks down' in l]
 check('one message naming the breakdown', len(msg) == 1, msg[0] if msg else r.stderr.strip()[-200:])
@@ -44,5 +36,13 @@ pvd = open(os.path.join(out, 'fields.pvd')).read()
 files = re.findall(r'file="([^"]+)"', pvd)
 check('the PVD index lists existing snapshots', len(files) >= 2 and all(os.path.exists(os.path.join(out, f)) for f in files), '%d snapshots' % len(files))
 check('no NaN in the outputs', 'nan' not in open(os.path.join(out, 'series.csv')).read().lower())
+chk = os.path.join(out, 'checkpoints', 'step_%06d.chk' % s['steps'])
+check('a checkpoint of the last good state is left', os.path.exists(chk), chk)
+# the checkpoint is valid: going on from it meets the same breakdown at the same time
+r2 = subprocess.run([exe, os.path.join(src, 'cases', 'paper_rigid.opts'), '-fluid_viscosity_model', 'modified_carreau', '-dt', '0.1', '-t_final', '8', '-mesh_size_factor', '3', '-output_every', '10', '-zone', 'false', '-output_dir', out, '-quiet', '-restart', chk], capture_output=True, text=True)
+m2 = re.search(r'breaks down at t = ([0-9.]+) s', r2.stderr)
+check('restarted from it, the run meets the breakdown again at the same time', r2.returncode != 0 and m2 is not None and m2.group(1) == (m.group(1) if m else None), m2.group(0) if m2 else r2.stderr.strip()[-200:])
+rows2 = [x for x in csv.DictReader(open(os.path.join(out, 'series.csv'))) if x['accepted'] == '1']
+check('and series.csv still holds each step once', [int(x['step']) for x in rows2] == list(range(s['steps'] + 1)))
 shutil.rmtree(out, ignore_errors=True)
-sys.exit(1 if failures else 0)
+finish()

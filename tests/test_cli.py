@@ -7,18 +7,10 @@ import shutil
 import subprocess
 import sys
 
+from checks import check, finish
+
 exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
 cases = os.path.join(src, 'cases')
-failures = 0
-
-
-def check(label, ok, detail=''):
-    global failures
-    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, detail))
-    if not ok:
-        failures += 1
-
-
 def snapshot(d):
     """Names and contents of every file under d."""
     out = {}
@@ -151,4 +143,4 @@ check('-help exits with status 0', r.returncode == 0)
 for opt, unit in [('-fluid_rho', '[kg/m^3]'), ('-carreau_lambda', '[s]'), ('-inlet_peak', '[m/s]'), ('-dt', '[s]'), ('-solid_C1', '[Pa]')]:
     line = next((l for l in text.splitlines() if l.strip().startswith(opt + ' ')), '')
     check('-help lists %s with its unit %s' % (opt, unit), unit in line, line.strip()[:100])
-sys.exit(1 if failures else 0)
+finish()

@@ -18,21 +18,13 @@ import shutil
 import subprocess
 import sys
 
+from checks import check, finish
+
 exe, case_dir, work = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(work, 'paper_rigid_test')
 shutil.rmtree(out, ignore_errors=True)
 cmd = [exe, os.path.join(case_dir, 'paper_rigid.opts'), '-t_final', '0.25', '-output_dir', out, '-output_every', '0', '-quiet']
 r = subprocess.run(cmd, capture_output=True, text=True)
-failures = 0
-
-
-def check(label, ok, value=''):
-    global failures
-    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, value))
-    if not ok:
-        failures += 1
-
-
 check('stenofsi exits with status 0', r.returncode == 0, r.stderr.strip()[-300:] if r.returncode else '')
 if r.returncode != 0:
     sys.exit(1)
@@ -57,4 +49,4 @@ a005 = float(rows[5]['A_speed'])
 ref = 7.64514047e-03
 check('regression: speed at A at t = 0.05 s (1e-5 relative)', abs(a005 - ref) / ref <= 1e-5, '%.8e' % a005)
 shutil.rmtree(out, ignore_errors=True)
-sys.exit(1 if failures else 0)
+finish()

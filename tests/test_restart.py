@@ -14,18 +14,10 @@ import subprocess
 import sys
 import time
 
+from checks import check, finish
+
 exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
 cases = os.path.join(src, 'cases')
-failures = 0
-
-
-def check(label, ok, detail=''):
-    global failures
-    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, detail))
-    if not ok:
-        failures += 1
-
-
 def rows_of(out, name='series.csv'):
     return list(csv.reader(open(os.path.join(out, name))))
 
@@ -157,4 +149,4 @@ check('recovery: the step grows back to -dt after a cut', any(abs(float(x['dt'])
 check('recovery: every accepted solve within the Newton budget', all(int(x['newton_iterations']) <= 4 for x in acc[1:]))
 check('recovery: no empty or non-finite value in the accepted rows', all(v not in ('', 'nan', 'inf') for x in acc[1:] for k, v in x.items() if k not in ('coupling_iterations',)))
 shutil.rmtree(out, ignore_errors=True)
-sys.exit(1 if failures else 0)
+finish()

@@ -22,17 +22,9 @@ import shutil
 import subprocess
 import sys
 
+from checks import check, finish
+
 exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
-failures = 0
-
-
-def check(label, ok, detail=''):
-    global failures
-    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, detail))
-    if not ok:
-        failures += 1
-
-
 def run(case, name, opts):
     out = os.path.join(work, 'schemes_' + name)
     shutil.rmtree(out, ignore_errors=True)
@@ -68,4 +60,4 @@ check('soft wall, explicit partitioned: one clear error line', err.count('stenof
 check('soft wall, explicit partitioned: no NaN or Inf written', text != '' and 'nan' not in text.lower() and 'inf' not in text.lower())
 rc, err, s, rows, _ = run('paper_soft_wall.opts', 'soft_monolithic', ['-scheme', 'monolithic', '-t_final', '0.3'])
 check('soft wall, monolithic: completes the same case', rc == 0 and s is not None and s['status'] == 'ok' and s['steps'] == 30, err.strip()[-200:])
-sys.exit(1 if failures else 0)
+finish()

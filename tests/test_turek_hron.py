@@ -9,6 +9,8 @@ import shutil
 import subprocess
 import sys
 
+from checks import check, finish
+
 exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(work, 'turek_hron_test')
 shutil.rmtree(out, ignore_errors=True)
@@ -21,14 +23,9 @@ F = s['forces']
 val = {'ux': s['probes']['A']['ux'], 'uy': s['probes']['A']['uy'], 'drag': sum(F[b]['fx'] for b in F), 'lift': sum(F[b]['fy'] for b in F)}
 ref = {'ux': 2.2700e-5, 'uy': 8.209e-4, 'drag': 14.295, 'lift': 0.7638}
 tol = {'ux': 0.02, 'uy': 0.01, 'drag': 0.01, 'lift': 0.05}
-failures = 0
 for k in ('ux', 'uy', 'drag', 'lift'):
     err = abs(val[k] - ref[k]) / ref[k]
-    ok = err <= tol[k]
-    failures += 0 if ok else 1
-    print('%-4s FSI1 %-4s = %.5e (reference %.5e): relative error %.2e <= %.0e' % ('ok' if ok else 'FAIL', k, val[k], ref[k], err, tol[k]))
-ok = s['newton']['max'] <= 8
-print('%-4s steady Newton iterations %d <= 8' % ('ok' if ok else 'FAIL', s['newton']['max']))
-failures += 0 if ok else 1
+    check('FSI1 %-4s = %.5e (reference %.5e): relative error %.2e <= %.0e' % (k, val[k], ref[k], err, tol[k]), err <= tol[k])
+check('steady Newton iterations %d <= 8' % s['newton']['max'], s['newton']['max'] <= 8)
 shutil.rmtree(out, ignore_errors=True)
-sys.exit(1 if failures else 0)
+finish()

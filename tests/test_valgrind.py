@@ -11,20 +11,14 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+from checks import check, finish
+
 exe, src, work = sys.argv[1], os.path.realpath(sys.argv[2]), sys.argv[3]
 valgrind = shutil.which('valgrind')
 if not valgrind:
     print('FAIL valgrind is not installed (tools/install_deps.sh installs it)')
     sys.exit(1)
-failures = 0
 ours = os.path.join(src, 'src')
-
-
-def check(label, ok, detail=''):
-    global failures
-    print('%-4s %s %s' % ('ok' if ok else 'FAIL', label, detail))
-    if not ok:
-        failures += 1
 
 
 def memcheck(label, args):
@@ -70,4 +64,4 @@ memcheck('restart', paper + ['-t_final', '0.04', '-restart', 'latest'])
 shutil.rmtree(out, ignore_errors=True)
 memcheck('partitioned', paper + ['-t_final', '0.02', '-scheme', 'partitioned', '-coupling', 'implicit'])
 shutil.rmtree(out, ignore_errors=True)
-sys.exit(1 if failures else 0)
+finish()

@@ -24,6 +24,7 @@ p.add_argument('--steps', type=int, default=50)
 p.add_argument('--mesh-factor', type=float, default=None)
 p.add_argument('--extend', action='store_true')
 p.add_argument('--out', default=os.path.join(sr.ROOT, 'out', 'sweep'))
+p.add_argument('--reuse', action='store_true', help='take the result of a run whose summary.json is already in --out')
 a = p.parse_args()
 
 if a.case == 'paper':
@@ -47,23 +48,41 @@ dts = [float(x) for x in a.dts.split(',')]
 results = []
 
 
+def cause(reason):
+    """A failure's cause in a few words, from summary.json's reason."""
+    if 'did not converge in' in reason:
+        return 'coupling passes diverge'
+    if 'REPTD_SYSFUNC' in reason:
+        return ('wall' if 'wall solve' in reason else 'Newton') + ' trial states fold the mesh'
+    if 'inverted' in reason or 'folded' in reason:
+        return 'mesh folds'
+    if 'displacement reached' in reason:
+        return 'displacement runs away'
+    if 'MAXITER' in reason or 'stalled' in reason or 'LINESEARCH' in reason:
+        return ('wall ' if 'wall solve' in reason else 'fluid ' if 'fluid solve' in reason else '') + 'Newton does not converge'
+    return reason[:60]
+
+
 def cell(f, dt):
     row = {'factor': f, 'dt': dt}
     for name, opts in schemes:
         out = os.path.join(a.out, '%s_f%g_dt%g_%s' % (a.case, f, dt, name))
         o = base + stiffness(f) + opts + ['-dt', '%g' % dt, '-dt_min', '%g' % dt, '-t_final', '%g' % (a.steps * dt), '-mesh_size_factor', '%g' % mesh_factor, '-output_every', '0', '-output_times', '']
-        rc, wall, err = sr.run(case, out, o)
-        s = sr.summary(out)
+        s = sr.summary(out) if a.reuse else None
+        if s is None:
+            rc, wall, err = sr.run(case, out, o)
+            s = sr.summary(out)
         if s is None:
             row[name] = {'ok': False, 'text': 'error (exit %d)' % rc}
             continue
         ok = s['status'] == 'ok'
         per = s['wall_time_s']['per_step']
-        txt = ('completes' if ok else 'fails at step %d' % s.get('failed_step', 0))
-        txt += ': Newton %.1f/%d' % (s['newton']['mean'], s['newton']['max'])
-        if 'coupling' in s and name == 'implicit':
-            txt += ', passes %.1f/%d' % (s['coupling']['mean'], s['coupling']['max'])
-        txt += ', %.2f s/step' % per
+        txt = ('completes' if ok else 'fails at step %d (%s)' % (s.get('failed_step', 0), cause(s.get('reason', ''))))
+        if s['steps'] > 0:
+            txt += ': Newton %.1f/%d' % (s['newton']['mean'], s['newton']['max'])
+            if 'coupling' in s and name == 'implicit':
+                txt += ', passes %.1f/%d' % (s['coupling']['mean'], s['coupling']['max'])
+            txt += ', %.2f s/step' % per
         row[name] = {'ok': ok, 'text': txt, 'disp': s.get('displacement', {}).get('max', 0)}
         print('%s f=%g dt=%g %s: %s' % (a.case, f, dt, name, txt), file=sys.stderr, flush=True)
     return row

@@ -492,12 +492,15 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   KINGetNumJacEvals(nt->kmem, &nje);
   KINGetNumBacktrackOps(nt->kmem, &nbt);
   if (nt->globalization == 0 && flag < 0) {
-    /* full Newton steps failed: the line search, from the same start */
+    /* full Newton steps failed: the line search, from the same start, with the exact
+     * Jacobian at every iteration (a reused or lagged factorization may be what failed) */
     long int nni2 = 0, nfe2 = 0, nje2 = 0, nbt2 = 0;
     PetscCall(VecCopy(U, nt->u_work));
     res->nhistory = 0;
     KinCall(KINSetNoInitSetup(nt->kmem, SUNFALSE));
+    if (nt->linear_solver == 0) KinCall(KINSetMaxSetupCalls(nt->kmem, 1));
     flag = KINSol(nt->kmem, nt->nu, KIN_LINESEARCH, nt->nuscale, nt->nfscale);
+    if (nt->linear_solver == 0) KinCall(KINSetMaxSetupCalls(nt->kmem, nt->max_setup_calls));
     PetscCheck(!nt->callback_error, nt->comm, PETSC_ERR_LIB, "error inside a Newton callback (PETSc error %d)", (int)nt->callback_error);
     KINGetNumNonlinSolvIters(nt->kmem, &nni2);
     KINGetNumFuncEvals(nt->kmem, &nfe2);
