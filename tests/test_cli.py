@@ -122,7 +122,11 @@ check('it leaves a final checkpoint', os.path.exists(chk))
 coarse = [rigid, '-mesh_size_factor', '3']
 bad_input('restart with t_final before the checkpoint time', coarse + ['-t_final', '0.03', '-restart', 'latest'], 'is not after the checkpoint', out=prev)
 bad_input('restart on another mesh', [rigid, '-mesh_size_factor', '2', '-t_final', '0.1', '-restart', 'latest'], 'another mesh', out=prev)
-bad_input('restart with another scheme', coarse + ['-t_final', '0.1', '-scheme', 'partitioned', '-restart', 'latest'], '-scheme', out=prev)
+prev_fsi = os.path.join(work, 'cli_previous_fsi_run')
+shutil.rmtree(prev_fsi, ignore_errors=True)
+r = subprocess.run([exe, paper, '-mesh_size_factor', '3', '-t_final', '0.02', '-output_dir', prev_fsi, '-quiet'], capture_output=True, text=True)
+check('a short FSI run for the scheme check completes', r.returncode == 0, r.stderr.strip()[-200:])
+bad_input('restart with another scheme', [paper, '-mesh_size_factor', '3', '-t_final', '0.1', '-scheme', 'partitioned', '-restart', 'latest'], 'written by -scheme monolithic', out=prev_fsi)
 bad_input('restart from a missing checkpoint', coarse + ['-t_final', '0.1', '-restart', os.path.join(prev, 'nope.chk')], 'nope.chk', out=prev)
 truncated = os.path.join(work, 'cli_truncated.chk')
 open(truncated, 'wb').write(open(chk, 'rb').read()[:2000])
@@ -132,7 +136,7 @@ empty = os.path.join(work, 'cli_empty_output')
 shutil.rmtree(empty, ignore_errors=True)
 os.makedirs(empty)
 bad_input('restart latest without checkpoints', coarse + ['-restart', 'latest'], 'no checkpoint', out=empty)
-for d in (prev, empty, meshes):
+for d in (prev, prev_fsi, empty, meshes):
     shutil.rmtree(d, ignore_errors=True)
 if os.path.exists(truncated):
     os.remove(truncated)
