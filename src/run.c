@@ -184,6 +184,8 @@ static PetscErrorCode Accept(FsiRun run, PetscInt step, PetscReal t_old, PetscRe
   run->newton_max = PetscMax(run->newton_max, st->newton_iterations);
   run->factorizations += st->factorizations;
   for (PetscInt k = 0; k < FSI_NEWTON_NCONVERGED_BY; k++) run->newton_by[k] += st->converged_by[k];
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) run->refreshes[k] += st->refreshes[k];
+  run->newton_retries += st->retries;
   if (!c->steady) FsiStepControlAccepted(&run->sc, dt);
   PetscCall(MeasureState(run, step, PETSC_TRUE));
   PetscCall(PetscTime(&t1));

@@ -34,6 +34,8 @@ struct _n_FsiRun {
   /* statistics */
   PetscInt       steps, newton_total, newton_max, factorizations, snapshot_count, coupling_total, coupling_max;
   PetscInt       newton_by[FSI_NEWTON_NCONVERGED_BY]; /* Newton solves of accepted steps, by the test that ended them */
+  PetscInt       refreshes[FSI_NEWTON_NREFRESH];      /* factorizations of accepted steps, by the reason for each */
+  PetscInt       newton_retries;                      /* solves of accepted steps retried exact after a reused factorization failed */
   PetscReal      newton_mean, coupling_mean, wall[7]; /* derived at summary time */
   PetscLogDouble t_start;
   PetscReal      t;

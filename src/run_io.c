@@ -72,8 +72,12 @@ static PetscErrorCode RegisterSolverSummary(FsiRun run)
   PetscCall(FsiRegistrySummaryBegin(reg, "converged_by"));
   for (PetscInt k = 1; k < FSI_NEWTON_NCONVERGED_BY; k++) PetscCall(FsiRegistrySummaryInt(reg, FsiNewtonConvergedByNames[k], &run->newton_by[k], NULL));
   PetscCall(FsiRegistrySummaryEnd(reg));
+  PetscCall(FsiRegistrySummaryInt(reg, "retried_exact", &run->newton_retries, NULL));
   PetscCall(FsiRegistrySummaryEnd(reg));
   PetscCall(FsiRegistrySummaryInt(reg, "factorizations", &run->factorizations, NULL));
+  PetscCall(FsiRegistrySummaryBegin(reg, "factorizations_by"));
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) PetscCall(FsiRegistrySummaryInt(reg, FsiNewtonRefreshReasonNames[k], &run->refreshes[k], NULL));
+  PetscCall(FsiRegistrySummaryEnd(reg));
   if (run->partitioned) {
     PetscCall(FsiRegistrySummaryBegin(reg, "coupling"));
     PetscCall(FsiRegistrySummaryInt(reg, "total", &run->coupling_total, NULL));
@@ -196,6 +200,14 @@ static PetscErrorCode RunRecord(FsiRun run, FsiCheckpoint *ck)
   PetscCall(FsiCheckpointReals(ck, "clock", PETSC_STATIC_ARRAY_LENGTH(reals), rbuf));
   if (!ck->writing) PetscCheck(run->c.t_final > rbuf[0] + 1e-9 * run->c.dt, run->comm, PETSC_ERR_USER_INPUT, "-t_final (%g s) is not after the checkpoint's time %g s: nothing to continue", (double)run->c.t_final, (double)rbuf[0]);
   PetscCall(FsiCheckpointInts(ck, "counters", PETSC_STATIC_ARRAY_LENGTH(ints), ibuf));
+  PetscInt refresh_buf[FSI_NEWTON_NREFRESH + 1];
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) refresh_buf[k] = run->refreshes[k];
+  refresh_buf[FSI_NEWTON_NREFRESH] = run->newton_retries;
+  PetscCall(FsiCheckpointInts(ck, "factorizations_by", FSI_NEWTON_NREFRESH + 1, refresh_buf));
+  if (!ck->writing) {
+    for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) run->refreshes[k] = refresh_buf[k];
+    run->newton_retries = refresh_buf[FSI_NEWTON_NREFRESH];
+  }
   if (!ck->writing) {
     for (size_t k = 0; k < PETSC_STATIC_ARRAY_LENGTH(reals); k++) *reals[k] = rbuf[k];
     for (size_t k = 0; k < PETSC_STATIC_ARRAY_LENGTH(ints); k++) *ints[k] = ibuf[k];

@@ -12,7 +12,14 @@
  *   D. the exact solution as the initial guess: converged with no iteration;
  *   E. the error policy of the callbacks: a singular Jacobian (a failed factorization) is a
  *      recoverable failure of the solve, a PETSc error in the residual is fatal and reaches
- *      the caller with the callback's message. */
+ *      the caller with the callback's message;
+ *   F. the kept factorization, over a sequence of solves by one Newton object on
+ *      F = k (u - c), whose Jacobian k I is known: the first solve factors (none held); a
+ *      solve with the same k reuses it (no factorization, one iteration: the held Jacobian
+ *      is exact); a new key refreshes it; so does an invalidation; with k tripled the held
+ *      Jacobian's step overshoots (contraction 2) and the next iteration refreshes
+ *      (contraction); with k = 10 and one iteration allowed, the reused solve fails and the
+ *      exact retry converges (retry); on arctan with max_setup_calls 2 the age rule fires. */
 #include <stenofsi/newton.h>
 #include "testing.h"
 
@@ -30,6 +37,7 @@ typedef struct {
   ToyKind   kind;
   PetscReal c[N];
   PetscReal jacobian_factor; /* the Jacobian handed to Newton: factor * the true one */
+  PetscReal k;               /* TOY_LINEAR: F = k (u - c) (0 taken as 1) */
   PetscBool singular;        /* the Jacobian's first row zero */
   PetscReal start_fraction;  /* > 0: the initial guess is this fraction of c */
   PetscInt  fail_after;      /* > 0: raise a PETSc error in that many evaluations' time (inside KINSOL) */
@@ -59,7 +67,7 @@ static PetscErrorCode ToyResidual(void *ctx, Vec U, Vec F, PetscBool *admissible
   PetscCall(VecGetArray(F, &f));
   for (PetscInt i = 0; i < N; i++) {
     if (toy->kind == TOY_ARCTAN) f[i] = PetscAtanReal(u[i]);
-    else f[i] = u[i] - toy->c[i] + (toy->kind == TOY_NOISY ? Residue(3.1 * u[i]) : 0);
+    else f[i] = (toy->k ? toy->k : 1) * (u[i] - toy->c[i]) + (toy->kind == TOY_NOISY ? Residue(3.1 * u[i]) : 0);
   }
   PetscCall(VecRestoreArrayRead(U, &u));
   PetscCall(VecRestoreArray(F, &f));
@@ -95,7 +103,7 @@ static PetscErrorCode ToyJacobian(void *ctx, Vec U, Mat J)
   PetscFunctionBeginUser;
   PetscCall(VecGetArrayRead(U, &u));
   for (PetscInt i = 0; i < N; i++) {
-    const PetscReal d = toy->kind == TOY_ARCTAN ? 1 / (1 + u[i] * u[i]) : 1;
+    const PetscReal d = toy->kind == TOY_ARCTAN ? 1 / (1 + u[i] * u[i]) : (toy->k ? toy->k : 1);
     PetscCall(MatSetValue(J, i, i, (toy->singular && i == 0) ? 0.0 : toy->jacobian_factor * d, INSERT_VALUES));
   }
   PetscCall(VecRestoreArrayRead(U, &u));
@@ -136,6 +144,80 @@ static PetscErrorCode Solve(Toy *toy, PetscReal u0, const char *options, FsiNewt
   if (U_out && !ierr) *U_out = U;
   else PetscCall(VecDestroy(&U));
   return ierr;
+}
+
+/* F: one Newton object over several solves (the kept factorization's rules, newton.h) */
+static PetscErrorCode ReuseSequence(void)
+{
+  Toy             toy = {.kind = TOY_LINEAR, .jacobian_factor = 1, .k = 1};
+  FsiNewtonResult res;
+  Vec             U;
+  Mat             J;
+  FsiNewton       nt;
+  const char     *which = NULL;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < N; i++) toy.c[i] = 1 + 0.1 * i;
+  PetscCall(PetscOptionsClear(NULL));
+  PetscCall(PetscOptionsInsertString(NULL, "-toy_max_setup_calls 10 -toy_reuse_factorization"));
+  PetscCall(VecCreateSeq(PETSC_COMM_SELF, N, &U));
+  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, N, N, 1, NULL, &J));
+  PetscCall(MatSetOption(J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  PetscCall(FsiNewtonCreate(PETSC_COMM_SELF, U, J, ToyResidual, ToyJacobian, NULL, &toy, NULL, &nt));
+  PetscCall(FsiNewtonSetMagnitude(nt, ToyMagnitude));
+  PetscCall(FsiNewtonSetFromOptions(nt, "toy_"));
+#define SOLVE_FROM(u0) \
+  do { \
+    PetscCall(VecSet(U, (u0))); \
+    PetscCall(FsiNewtonSolve(nt, U, &res)); \
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     F: %-40s %s, %d iterations, factorizations exact %d none_held %d key %d contraction %d age %d retry %d\n", which, res.reason, (int)res.iterations, (int)res.refreshes[0], (int)res.refreshes[1], (int)res.refreshes[2], \
+                          (int)res.refreshes[3], (int)res.refreshes[4], (int)res.refreshes[5])); \
+  } while (0)
+  which = "first solve";
+  SOLVE_FROM(0);
+  CHECK_TRUE("F: the first solve factors because none is held", res.converged && res.factorizations == 1 && res.refreshes[FSI_NEWTON_REFRESH_NONE_HELD] == 1);
+  which = "the same Jacobian, another start";
+  SOLVE_FROM(5);
+  CHECK_TRUE("F: a second solve with the same Jacobian reuses it: no factorization, one iteration", res.converged && res.factorizations == 0 && res.iterations == 1);
+  which = "a new key";
+  PetscCall(FsiNewtonSetJacobianKey(nt, 2.0));
+  SOLVE_FROM(0);
+  CHECK_TRUE("F: a new key refreshes the factorization", res.converged && res.factorizations == 1 && res.refreshes[FSI_NEWTON_REFRESH_KEY] == 1);
+  which = "the same key (to 1e-12)";
+  PetscCall(FsiNewtonSetJacobianKey(nt, 2.0 * (1 + 1e-12)));
+  SOLVE_FROM(0);
+  CHECK_TRUE("F: a key equal but for rounding does not", res.converged && res.factorizations == 0);
+  which = "after an invalidation";
+  PetscCall(FsiNewtonInvalidate(nt));
+  SOLVE_FROM(0);
+  CHECK_TRUE("F: an invalidation drops the held factorization", res.converged && res.factorizations == 1 && res.refreshes[FSI_NEWTON_REFRESH_NONE_HELD] == 1);
+  which = "k = 3 with the Jacobian of k = 1";
+  toy.k = 3;
+  SOLVE_FROM(0);
+  CHECK_TRUE("F: a held Jacobian whose step overshoots (contraction 2) is refreshed by the contraction rule", res.converged && res.refreshes[FSI_NEWTON_REFRESH_CONTRACTION] == 1 && res.factorizations == 1 && res.iterations == 2);
+  which = "k = 10, one iteration allowed";
+  toy.k = 10;
+  PetscCall(PetscOptionsInsertString(NULL, "-toy_max_it 1"));
+  PetscCall(FsiNewtonSetFromOptions(nt, "toy_"));
+  SOLVE_FROM(0);
+  CHECK_TRUE("F: a reused solve that fails is retried exact, and converges", res.converged && res.retried && res.refreshes[FSI_NEWTON_REFRESH_RETRY] == 1);
+  PetscCall(FsiNewtonDestroy(&nt));
+
+  which = "arctan, max_setup_calls 2";
+  toy.kind = TOY_ARCTAN;
+  PetscCall(PetscOptionsClear(NULL));
+  PetscCall(PetscOptionsInsertString(NULL, "-toy_max_setup_calls 2 -toy_refresh_contraction 0.99"));
+  PetscCall(FsiNewtonCreate(PETSC_COMM_SELF, U, J, ToyResidual, ToyJacobian, NULL, &toy, NULL, &nt));
+  PetscCall(FsiNewtonSetMagnitude(nt, ToyMagnitude));
+  PetscCall(FsiNewtonSetFromOptions(nt, "toy_"));
+  SOLVE_FROM(0.5);
+  CHECK_TRUE("F: with max_setup_calls 2 the age rule refreshes every second iteration", res.converged && res.refreshes[FSI_NEWTON_REFRESH_AGE] >= 1 && res.refreshes[FSI_NEWTON_REFRESH_AGE] >= (res.iterations - 1) / 2);
+#undef SOLVE_FROM
+  PetscCall(FsiNewtonDestroy(&nt));
+  PetscCall(MatDestroy(&J));
+  PetscCall(VecDestroy(&U));
+  PetscCall(PetscOptionsClear(NULL));
+  PetscFunctionReturn(0);
 }
 
 static PetscReal MaxError(Vec U, const Toy *toy)
@@ -221,6 +303,7 @@ int main(int argc, char **argv)
     CHECK_TRUE("E: a PETSc error in KINSOL's residual callback is fatal: it reaches the caller, code and message kept", ierr == PETSC_ERR_ARG_WRONG && msg && strstr(msg, "told to fail") != NULL);
   }
   toy.fail_after = 0;
+  PetscCall(ReuseSequence());
   PetscCall(PetscOptionsClear(NULL));
   PetscCall(PetscFinalize());
   return TEST_RESULT();

@@ -16,6 +16,9 @@ int main(int argc, char **argv)
   const PetscReal values[] = {0};
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  /* exact Newton: the order of convergence measured here is the Jacobian's exactness, which
+   * the default kept factorization would hide */
+  PetscCall(PetscOptionsSetValue(NULL, "-newton_max_setup_calls", "1"));
   PetscCall(TestLoadMesh("../meshes/stenosis2d.geo", 2.0, 1, names, values, &mesh));
   PetscCall(FsiProblemCreate(PETSC_COMM_WORLD, mesh, &prob));
   PetscCall(FsiProblemSetUp(prob));

@@ -23,7 +23,9 @@ from checks import check, finish
 exe, case_dir, work = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(work, 'paper_rigid_test')
 shutil.rmtree(out, ignore_errors=True)
-cmd = [exe, os.path.join(case_dir, 'paper_rigid.opts'), '-t_final', '0.25', '-output_dir', out, '-output_every', '0', '-quiet']
+# exact Newton: the iteration counts below measure the Jacobian's exactness (quadratic
+# convergence), which a kept factorization would hide
+cmd = [exe, os.path.join(case_dir, 'paper_rigid.opts'), '-t_final', '0.25', '-output_dir', out, '-output_every', '0', '-quiet', '-newton_max_setup_calls', '1']
 r = subprocess.run(cmd, capture_output=True, text=True)
 check('stenofsi exits with status 0', r.returncode == 0, r.stderr.strip()[-300:] if r.returncode else '')
 if r.returncode != 0:

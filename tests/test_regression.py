@@ -25,9 +25,13 @@ import sys
 from checks import check, finish
 
 exe, src, work = os.path.abspath(sys.argv[1]), sys.argv[2], sys.argv[3]
-RUNS = [('paper_t0.3', ['cases/paper.opts', '-t_final', '0.3']),
-        ('paper_zone_t0.2', ['cases/paper.opts', '-t_final', '0.3', '-zone_t0', '0.2']),
-        ('turek_hron_fsi1', ['cases/turek_hron_fsi1.opts']),
+# The monolithic runs with exact Newton, as the stored runs were made: the default reuse of the
+# factorization changes the iterates within the Newton tolerance (tests/test_schemes.py
+# compares the two).
+EXACT = ['-newton_max_setup_calls', '1']
+RUNS = [('paper_t0.3', ['cases/paper.opts', '-t_final', '0.3'] + EXACT),
+        ('paper_zone_t0.2', ['cases/paper.opts', '-t_final', '0.3', '-zone_t0', '0.2'] + EXACT),
+        ('turek_hron_fsi1', ['cases/turek_hron_fsi1.opts'] + EXACT),
         ('paper_soft_wall_partitioned', ['cases/paper_soft_wall.opts', '-scheme', 'partitioned'])]
 RTOL = 1e-10
 CLOCKS = ('step_time_s',)

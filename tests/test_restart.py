@@ -125,9 +125,11 @@ for d in (ref, out):
 # 3. step rejection and recovery: the rigid paper case with dt = 0.05 s and a Newton budget
 #    of 4 iterations fails at the first step and wherever the inflow changes fast; each
 #    failed step is cut in half and retried, and the step grows back after two successes.
+#    With exact Newton, whose budget -newton_max_it is (a kept factorization's solve that
+#    fails is retried exact, a second budget).
 out = os.path.join(work, 'restart_recovery')
 shutil.rmtree(out, ignore_errors=True)
-r = subprocess.run([exe, os.path.join(cases, 'paper_rigid.opts'), '-mesh_size_factor', '3', '-dt', '0.05', '-t_final', '0.5', '-newton_max_it', '4', '-output_every', '0', '-output_dir', out, '-quiet'], capture_output=True, text=True)
+r = subprocess.run([exe, os.path.join(cases, 'paper_rigid.opts'), '-mesh_size_factor', '3', '-dt', '0.05', '-t_final', '0.5', '-newton_max_it', '4', '-newton_max_setup_calls', '1', '-output_every', '0', '-output_dir', out, '-quiet'], capture_output=True, text=True)
 s = json.load(open(os.path.join(out, 'summary.json'))) if os.path.exists(os.path.join(out, 'summary.json')) else {}
 check('recovery: the run completes with status ok', r.returncode == 0 and s.get('status') == 'ok', '' if r.returncode == 0 else r.stderr.strip()[-200:])
 rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))

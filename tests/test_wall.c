@@ -187,6 +187,9 @@ int main(int argc, char **argv)
   char label[160];
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  /* exact Newton: the orders of convergence measured here are the Jacobian's exactness,
+   * which the default kept factorization would hide */
+  PetscCall(PetscOptionsSetValue(NULL, "-newton_max_setup_calls", "1"));
   for (int law = 0; law < FSI_SOLID_NLAWS; law++) {
     PetscReal ex, ep;
     PetscInt  newton;

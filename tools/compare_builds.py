@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """Wall time per step of two builds of stenofsi, side by side on this machine: each case run
-by build A and build B in alternation, REPEATS times, the median of each build's per-step
-times (summary.json wall_time_s.per_step) printed with their ratio, and whether the runs'
+by build A and build B in alternation, REPEATS times, the median and the minimum of each
+build's per-step times (summary.json wall_time_s.per_step) printed with their ratios (the
+minimum is the least disturbed by other load on the machine), the assembly and
+factorization parts, and whether the runs'
 series agree (largest relative difference of any series.csv value, relative to its column).
 
-usage: tools/compare_builds.py EXE_A EXE_B [REPEATS]
+usage: tools/compare_builds.py EXE_A EXE_B [REPEATS] [CASE-SUBSTRING]
   e.g. tools/compare_builds.py /work/ref9/build/stenofsi build/stenofsi 3"""
 import csv
 import json
@@ -28,7 +30,9 @@ def one(exe, args, out):
     subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     s = json.load(open(os.path.join(out, 'summary.json')))
     rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
-    return s['wall_time_s']['per_step'], time.time() - t0, rows
+    w = s['wall_time_s']
+    n = max(s['steps'], 1)
+    return (w['per_step'], w['assembly'] / n, w['factorization'] / n), time.time() - t0, rows
 
 
 def worst_difference(a, b):
@@ -50,17 +54,23 @@ def worst_difference(a, b):
 def main():
     exe_a, exe_b = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
-    print('A = %s\nB = %s\n%d runs each, alternating\n' % (exe_a, exe_b, repeats))
-    print('%-40s %12s %12s %8s %12s' % ('case', 'A s/step', 'B s/step', 'B/A', 'max rel diff'))
+    only = sys.argv[4] if len(sys.argv) > 4 else ''
+    print('A = %s\nB = %s\n%d runs each, alternating; s/step median (min); assembly and factorization s/step, medians\n' % (exe_a, exe_b, repeats))
+    print('| case | A s/step | B s/step | B/A median | B/A min | A assembly | B assembly | A factorization | B factorization | max rel diff |')
+    print('|---|---|---|---|---|---|---|---|---|---|')
     with tempfile.TemporaryDirectory() as tmp:
         for name, args in CASES:
+            if only and only not in name:
+                continue
             ta, tb, rows = [], [], {}
             for k in range(repeats):
                 for tag, exe, acc in (('a', exe_a, ta), ('b', exe_b, tb)):
-                    per_step, _, rows[tag] = one(exe, args, os.path.join(tmp, '%s%d' % (tag, k)))
-                    acc.append(per_step)
-            ma, mb = statistics.median(ta), statistics.median(tb)
-            print('%-40s %12.4f %12.4f %8.3f %12.2e' % (name, ma, mb, mb / ma, worst_difference(rows['a'], rows['b'])))
+                    t, _, rows[tag] = one(exe, args, os.path.join(tmp, '%s%d' % (tag, k)))
+                    acc.append(t)
+            med = lambda acc, i: statistics.median(x[i] for x in acc)
+            low = lambda acc, i: min(x[i] for x in acc)
+            print('| %s | %.4f (%.4f) | %.4f (%.4f) | %.3f | %.3f | %.4f | %.4f | %.4f | %.4f | %.2e |' % (name, med(ta, 0), low(ta, 0), med(tb, 0), low(tb, 0), med(tb, 0) / med(ta, 0), low(tb, 0) / low(ta, 0),
+                                                                                       med(ta, 1), med(tb, 1), med(ta, 2), med(tb, 2), worst_difference(rows['a'], rows['b'])), flush=True)
 
 
 if __name__ == '__main__':

@@ -7,8 +7,11 @@ wall time per step.  Prints a Markdown table.
 
 usage: tools/stiffness_sweep.py [--case paper|turek_hron] [--factors 1,1e-1,...] [--dts 1e-2,1e-3]
                                [--steps 50] [--mesh-factor 2] [--extend] [--out out/sweep]
+                               [--schemes monolithic,exact,explicit,implicit]
 --extend keeps dividing the stiffness by 10 below the last factor while the monolithic
-scheme completes (at every dt), down to 1e-8."""
+scheme completes (at every dt), down to 1e-8.  The schemes: monolithic (the default Newton,
+which keeps its factored Jacobian), exact (monolithic with exact Newton,
+-newton_max_setup_calls 1), explicit and implicit (partitioned)."""
 import argparse
 import os
 import sys
@@ -25,6 +28,7 @@ p.add_argument('--mesh-factor', type=float, default=None)
 p.add_argument('--extend', action='store_true')
 p.add_argument('--out', default=os.path.join(sr.ROOT, 'out', 'sweep'))
 p.add_argument('--reuse', action='store_true', help='take the result of a run whose summary.json is already in --out')
+p.add_argument('--schemes', default='monolithic,exact,explicit,implicit')
 a = p.parse_args()
 
 if a.case == 'paper':
@@ -42,7 +46,12 @@ else:
         return ['-solid_E', '%g' % (1.4e6 * f)]
     base = ['-mesh', os.path.join(sr.ROOT, 'meshes', 'turek_hron.geo'), '-steady', 'false', '-inlet_waveform', 'ramp', '-inlet_ramp_time', '0.1']
 
-schemes = [('monolithic', ['-scheme', 'monolithic']), ('explicit', ['-scheme', 'partitioned', '-coupling', 'explicit']), ('implicit', ['-scheme', 'partitioned', '-coupling', 'implicit'])]
+ALL_SCHEMES = {'monolithic': ('monolithic', ['-scheme', 'monolithic']),
+               'exact': ('monolithic, exact Newton', ['-scheme', 'monolithic', '-newton_max_setup_calls', '1']),
+               'explicit': ('partitioned explicit', ['-scheme', 'partitioned', '-coupling', 'explicit']),
+               'implicit': ('partitioned implicit (Aitken)', ['-scheme', 'partitioned', '-coupling', 'implicit'])}
+schemes = [(k, ALL_SCHEMES[k][1]) for k in a.schemes.split(',')]
+first = schemes[0][0]
 factors = [float(x) for x in a.factors.split(',')]
 dts = [float(x) for x in a.dts.split(',')]
 results = []
@@ -93,14 +102,14 @@ for f in factors:
         results.append(cell(f, dt))
 if a.extend:
     f = factors[-1]
-    while f > 1e-8 and all(r['monolithic']['ok'] for r in results if r['factor'] == f):
+    while f > 1e-8 and all(r[first]['ok'] for r in results if r['factor'] == f):
         f /= 10
         for dt in dts:
             results.append(cell(f, dt))
 
 print('%s case, %d steps per run, mesh size factor %g (wall stiffness = factor x the case\'s).' % (a.case, a.steps, mesh_factor))
 print('')
-print('| stiffness factor | dt (s) | monolithic | partitioned explicit | partitioned implicit (Aitken) | peak displacement (m, monolithic) |')
-print('|---|---|---|---|---|---|')
+print('| stiffness factor | dt (s) | %s | peak displacement (m, %s) |' % (' | '.join(ALL_SCHEMES[k][0] for k, _ in schemes), ALL_SCHEMES[first][0]))
+print('|---|---|%s---|' % ('---|' * len(schemes)))
 for r in results:
-    print('| %g | %g | %s | %s | %s | %.3e |' % (r['factor'], r['dt'], r['monolithic']['text'], r['explicit']['text'], r['implicit']['text'], r['monolithic'].get('disp', 0)))
+    print('| %g | %g | %s | %.3e |' % (r['factor'], r['dt'], ' | '.join(r[k]['text'] for k, _ in schemes), r[first].get('disp', 0)))

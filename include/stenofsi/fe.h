@@ -99,8 +99,39 @@ typedef enum {
 /* out[stride (FSI_DIM a + c)] += w (f0_c N_a + f1_cd dN_a/dX_d) for the P2 vector tests
  * (f0 may be NULL); stride 1 for a residual, FSI_MAX_SLOTS for a column of a row-major
  * element matrix. */
-void FsiContractVector(FsiContractMode mode, PetscReal w, const PetscReal f0[FSI_DIM], const PetscReal f1[FSI_DIM][FSI_DIM], const FsiPointBasis *pb, PetscReal *out, PetscInt stride);
+static inline void FsiContractVector(FsiContractMode mode, PetscReal w, const PetscReal f0[FSI_DIM], const PetscReal f1[FSI_DIM][FSI_DIM], const FsiPointBasis *pb, PetscReal *restrict out, PetscInt stride)
+{
+  if (mode == FSI_CONTRACT_MAGNITUDE) {
+    for (PetscInt a = 0; a < FSI_P2_NB; a++)
+      for (PetscInt c = 0; c < FSI_DIM; c++) {
+        PetscReal abs_sum = f0 ? PetscAbsReal(f0[c] * pb->N2[a]) : 0;
+        for (PetscInt d = 0; d < FSI_DIM; d++) abs_sum += PetscAbsReal(f1[c][d] * pb->dN2x[a][d]);
+        out[stride * (FSI_DIM * a + c)] += PetscAbsReal(w) * abs_sum;
+      }
+    return;
+  }
+  /* The hot loop of every Jacobian column (inline, so that a NULL f0 and the stride fold
+   * away): the integrand copied to locals first, as out may not alias it; the terms summed in
+   * the magnitude loop's order (f0 N first). */
+  PetscReal g0[FSI_DIM], g1[FSI_DIM][FSI_DIM];
+  for (PetscInt c = 0; c < FSI_DIM; c++) {
+    g0[c] = f0 ? f0[c] : 0;
+    for (PetscInt d = 0; d < FSI_DIM; d++) g1[c][d] = f1[c][d];
+  }
+  for (PetscInt a = 0; a < FSI_P2_NB; a++)
+    for (PetscInt c = 0; c < FSI_DIM; c++) {
+      PetscReal sum = f0 ? g0[c] * pb->N2[a] : 0;
+      for (PetscInt d = 0; d < FSI_DIM; d++) sum += g1[c][d] * pb->dN2x[a][d];
+      out[stride * (FSI_DIM * a + c)] += w * sum;
+    }
+}
 /* out[stride i] += w fq N_i for the P1 scalar tests. */
-void FsiContractScalar(FsiContractMode mode, PetscReal w, PetscReal fq, const FsiPointBasis *pb, PetscReal *out, PetscInt stride);
+static inline void FsiContractScalar(FsiContractMode mode, PetscReal w, PetscReal fq, const FsiPointBasis *pb, PetscReal *restrict out, PetscInt stride)
+{
+  if (mode == FSI_CONTRACT_MAGNITUDE)
+    for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += PetscAbsReal(w * fq * pb->N1[i]);
+  else
+    for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += w * fq * pb->N1[i];
+}
 
 #endif

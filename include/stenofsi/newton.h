@@ -16,7 +16,19 @@
  *     A step that stagnates above the floor does not count: the solve goes on and fails at
  *     max_it.
  * Divergence, on evidence: a non-finite residual, or a residual that grew in
- * divergence_its consecutive iterations to above its initial value. */
+ * divergence_its consecutive iterations to above its initial value.
+ *
+ * The Jacobian and its factorization (FsiNewtonSetReuse): exact Newton (max_setup_calls 1)
+ * assembles and factors a fresh Jacobian at every iteration.  Otherwise a factorization is
+ * kept across iterations and solves and refreshed (the reasons, FsiNewtonRefreshReason):
+ * when there is none (the first solve, after FsiNewtonInvalidate or a failed solve), when the
+ * Jacobian's key changed (FsiNewtonSetJacobianKey: the time scheme's shift, which scales
+ * the mass and kinematic rows), when the last iteration contracted the scaled residual by
+ * less than -refresh_contraction (|F_k| / |F_k-1| above it), and after max_setup_calls
+ * iterations on one factorization.  A solve that fails with a reused factorization is
+ * retried from the same start with a fresh Jacobian at every iteration, which is exact
+ * Newton's own sequence (full steps, then the line search): reuse loses no solve that exact
+ * Newton converges. */
 #ifndef STENOFSI_NEWTON_H
 #define STENOFSI_NEWTON_H
 
@@ -40,16 +52,30 @@ typedef enum {
 } FsiNewtonConvergedBy;
 extern const char *const FsiNewtonConvergedByNames[]; /* "not_converged", "initial_guess", "residual", "step_at_floor" */
 
+/* Why a Jacobian was assembled and factored (summary.json counts them). */
+typedef enum {
+  FSI_NEWTON_REFRESH_EXACT       = 0, /* exact Newton: every iteration */
+  FSI_NEWTON_REFRESH_NONE_HELD   = 1, /* no usable factorization: the first solve, after an invalidation or a failed solve */
+  FSI_NEWTON_REFRESH_KEY         = 2, /* the Jacobian's key (the time scheme's shift) changed */
+  FSI_NEWTON_REFRESH_CONTRACTION = 3, /* the last iteration contracted the residual too little */
+  FSI_NEWTON_REFRESH_AGE         = 4, /* max_setup_calls iterations on one factorization */
+  FSI_NEWTON_REFRESH_RETRY       = 5, /* the reused factorization's solve failed: retried exact */
+  FSI_NEWTON_NREFRESH            = 6
+} FsiNewtonRefreshReason;
+extern const char *const FsiNewtonRefreshReasonNames[]; /* "exact", "none_held", "key", "contraction", "age", "retry" */
+
 #define FSI_NEWTON_MAX_FIELDS 8
 
 typedef struct {
   PetscInt             iterations, residual_evaluations, jacobian_evaluations, backtracks, factorizations, linear_iterations;
-  PetscReal            fnorm0, fnorm, tolerance; /* scaled max norms */
+  PetscInt             refreshes[FSI_NEWTON_NREFRESH]; /* the factorizations by reason (the gmres mode's: none_held) */
+  PetscReal            fnorm0, fnorm, tolerance;       /* scaled max norms */
   PetscBool            converged;
   FsiNewtonConvergedBy converged_by;
   PetscBool            diverged;             /* stopped on evidence of divergence (non-finite or growing residual) */
   PetscBool            initial_inadmissible; /* the initial guess itself was inadmissible */
   PetscBool            fallback;             /* auto globalisation: full steps failed, the line search ran */
+  PetscBool            retried;              /* the solve with a reused factorization failed and was retried exact */
   PetscReal            step_ratio;           /* of the last step: max over fields of ||dU_f|| / max(||U_f||, s_f) */
   PetscReal            floor_ratio;          /* of the last floor test: max over rows above tol of |F_i| / (eps max(m_i, 1/fscale_i)) */
   char                 reason[256];
@@ -62,9 +88,17 @@ typedef struct _n_FsiNewton *FsiNewton;
 PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidualFn residual, FsiJacobianFn jacobian, FsiMatrixCreateFn create_matrix, void *ctx, FsiTimers *timers, FsiNewton *newton);
 /* prefix: "newton_" for the monolithic solve; sub-solves of the partitioned scheme use their own */
 PetscErrorCode FsiNewtonSetFromOptions(FsiNewton newton, const char *prefix);
-/* Defaults before SetFromOptions: start each solve with the previous factorization, and
- * rebuild the Jacobian only every max_setup_calls iterations (a nearly linear block). */
-PetscErrorCode FsiNewtonSetReuse(FsiNewton newton, PetscBool reuse_factorization, PetscInt max_setup_calls);
+/* Defaults before SetFromOptions: start each solve with the previous factorization, rebuild
+ * the Jacobian at least every max_setup_calls iterations (1: exact Newton), and whenever an
+ * iteration's contraction |F_k| / |F_k-1| exceeds refresh_contraction (PETSC_INFINITY: never
+ * for that reason). */
+PetscErrorCode FsiNewtonSetReuse(FsiNewton newton, PetscBool reuse_factorization, PetscInt max_setup_calls, PetscReal refresh_contraction);
+/* The Jacobian's key: a factorization made under another key is not reused (the time
+ * scheme's shift: a step of another size, a scheme's start-up step). */
+PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton newton, PetscReal key);
+/* Drop the held factorization: the next iteration factors a fresh Jacobian (after a
+ * checkpoint, so that a restart, which has none, repeats the run bitwise). */
+PetscErrorCode FsiNewtonInvalidate(FsiNewton newton);
 /* uscale: 1/typical size of each unknown; fscale: 1/typical size of each residual row. */
 PetscErrorCode FsiNewtonSetScaling(FsiNewton newton, Vec uscale, Vec fscale);
 /* The field of each unknown (a vector of U's layout holding field indices 0..nfields-1, as

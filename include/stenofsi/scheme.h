@@ -14,6 +14,8 @@ typedef struct {
   PetscBool converged;
   PetscBool fatal;                                  /* not a matter of the step size (the model's validity ended): do not retry */
   PetscInt  converged_by[FSI_NEWTON_NCONVERGED_BY]; /* Newton solves of the step, by the test that ended them */
+  PetscInt  refreshes[FSI_NEWTON_NREFRESH];         /* the step's factorizations, by the reason for each */
+  PetscInt  retries;                                /* solves with a reused factorization that failed and were retried exact */
   char      reason[256];
   PetscInt  nhistory; /* scaled residual of each Newton residual evaluation */
   PetscReal history[64];

@@ -174,22 +174,3 @@ void FsiFacetPointAt(const PetscReal xe[FSI_P2_NB][FSI_DIM], PetscInt e, PetscRe
   fp->normal[1] = -T[0] / fp->ds;
 }
 
-void FsiContractVector(FsiContractMode mode, PetscReal w, const PetscReal f0[FSI_DIM], const PetscReal f1[FSI_DIM][FSI_DIM], const FsiPointBasis *pb, PetscReal *out, PetscInt stride)
-{
-  for (PetscInt a = 0; a < FSI_P2_NB; a++)
-    for (PetscInt c = 0; c < FSI_DIM; c++) {
-      PetscReal t[FSI_DIM + 1], sum = 0, abs_sum = 0;
-      t[0] = f0 ? f0[c] * pb->N2[a] : 0;
-      for (PetscInt d = 0; d < FSI_DIM; d++) t[1 + d] = f1[c][d] * pb->dN2x[a][d];
-      for (PetscInt k = 0; k <= FSI_DIM; k++) {
-        sum += t[k];
-        abs_sum += PetscAbsReal(t[k]);
-      }
-      out[stride * (FSI_DIM * a + c)] += mode == FSI_CONTRACT_MAGNITUDE ? PetscAbsReal(w) * abs_sum : w * sum;
-    }
-}
-
-void FsiContractScalar(FsiContractMode mode, PetscReal w, PetscReal fq, const FsiPointBasis *pb, PetscReal *out, PetscInt stride)
-{
-  for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += mode == FSI_CONTRACT_MAGNITUDE ? PetscAbsReal(w * fq * pb->N1[i]) : w * fq * pb->N1[i];
-}

@@ -88,7 +88,7 @@ PetscErrorCode FsiBlockCreate(FsiProblem prob, Mat J_full, const char *name, con
     PetscCall(VecDestroy(&field_sub));
   }
   /* a nearly linear block keeps its factorization across solves (options can override) */
-  if (nearly_linear) PetscCall(FsiNewtonSetReuse(b->newton, PETSC_TRUE, 4));
+  if (nearly_linear) PetscCall(FsiNewtonSetReuse(b->newton, PETSC_TRUE, 4, PETSC_INFINITY));
   PetscCall(FsiNewtonSetFromOptions(b->newton, prefix));
   *block = b;
   PetscFunctionReturn(0);

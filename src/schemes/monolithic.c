@@ -1,5 +1,10 @@
 /* The monolithic scheme: at each step one Newton solve (KINSOL + MUMPS) of the whole
- * residual, fluid, mesh and wall together, with the exact Jacobian. */
+ * residual, fluid, mesh and wall together.  By default the factored exact Jacobian is kept
+ * across iterations and steps and refreshed by the Newton's rules (newton.h): when the
+ * step's shift changes (the key), when an iteration contracts the residual by less than
+ * -newton_refresh_contraction, every -newton_max_setup_calls iterations, after a failed
+ * solve and after a checkpoint; a failed solve is retried exact.  -newton_max_setup_calls 1
+ * is exact Newton. */
 #include <stenofsi/scheme.h>
 
 typedef enum {
@@ -39,6 +44,7 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->rowmax));
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->U_prev));
   PetscCall(FsiNewtonCreate(prob->comm, m->uscale, m->J, FsiProblemResidualCallback, FsiProblemJacobianCallback, FsiProblemMatrixCallback, &m->solve, &prob->timers, &m->newton));
+  PetscCall(FsiNewtonSetReuse(m->newton, PETSC_TRUE, 10, 0.1));
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));
   PetscCall(FsiProblemNewtonFields(prob, m->newton));
   PetscOptionsBegin(prob->comm, NULL, "Monolithic scheme", NULL);
@@ -83,6 +89,8 @@ static PetscErrorCode CopyResult(const FsiNewtonResult *res, FsiStepStats *st)
   st->tolerance         = res->tolerance;
   st->converged         = res->converged;
   st->converged_by[res->converged_by]++;
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) st->refreshes[k] += res->refreshes[k];
+  st->retries += res->retried ? 1 : 0;
   st->nhistory = res->nhistory;
   PetscCall(PetscArraycpy(st->history, res->history, res->nhistory));
   PetscCall(PetscStrncpy(st->reason, res->reason, sizeof st->reason));
@@ -107,6 +115,7 @@ static PetscErrorCode MonolithicStep(FsiScheme s, Vec U, PetscReal t_new, PetscR
   /* extrapolate only when U_old is the state the last converged step produced */
   const PetscBool extrapolate = (PetscBool)(m->predictor == PREDICTOR_LINEAR && m->have_prev && !FsiTimeIntegratorIsSteady(s->ti) && PetscAbsReal(t_old - m->t_solved) <= 1e-9 * dt);
   PetscCall(Scale(s, U_old, U, dt));
+  PetscCall(FsiNewtonSetJacobianKey(m->newton, td->shift)); /* a factorization of another step size is not reused */
   if (extrapolate) {
     /* U = U_old + r (U_old - U_prev), r = dt / (t_old - t_prev) */
     const PetscReal r = dt / (t_old - m->t_prev);
@@ -153,6 +162,9 @@ static PetscErrorCode MonolithicCheckpoint(FsiScheme s, FsiCheckpoint *ck)
   PetscCall(FsiCheckpointVec(ck, "monolithic_U_prev", m->U_prev));
   PetscCall(FsiCheckpointVec(ck, "monolithic_rowmax", m->rowmax));
   PetscCall(FsiCheckpointReals(ck, "monolithic_reals", 4, reals));
+  /* the held factorization is not saved: after a checkpoint the run goes on with a fresh
+   * one, as a restart from it must */
+  PetscCall(FsiNewtonInvalidate(m->newton));
   if (ck->writing) PetscFunctionReturn(0);
   m->scaled_dt = reals[0];
   m->t_prev    = reals[1];

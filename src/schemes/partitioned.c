@@ -170,6 +170,8 @@ static PetscErrorCode BlockStep(FsiBlock b, const char *name, const FsiAssemblyC
   st->backtracks += res.backtracks;
   st->residual = PetscMax(st->residual, res.fnorm);
   st->converged_by[res.converged_by]++;
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) st->refreshes[k] += res.refreshes[k];
+  st->retries += res.retried ? 1 : 0;
   *ok = res.converged;
   if (!res.converged) PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "%s solve: %s", name, res.reason));
   PetscFunctionReturn(0);

@@ -44,7 +44,8 @@
 
 #include <string.h>
 
-const char *const FsiNewtonConvergedByNames[] = {"not_converged", "initial_guess", "residual", "step_at_floor"};
+const char *const FsiNewtonConvergedByNames[]   = {"not_converged", "initial_guess", "residual", "step_at_floor"};
+const char *const FsiNewtonRefreshReasonNames[] = {"exact", "none_held", "key", "contraction", "age", "retry"};
 
 struct _n_FsiNewton {
   MPI_Comm          comm;
@@ -74,6 +75,10 @@ struct _n_FsiNewton {
   PetscReal         rtol, atol, stol, floor_factor;
   PetscInt          max_it, max_setup_calls, divergence_its;
   PetscBool         monitor, reuse_factorization;
+  PetscReal         refresh_contraction; /* refresh when |F_k| / |F_k-1| exceeds it */
+  PetscBool         held;                /* a factorization is held and may be reused */
+  PetscInt          age;                 /* iterations since the held factorization was made */
+  PetscReal         key, held_key;       /* the Jacobian's key now, and the held factorization's */
   PetscInt          globalization; /* 0 auto, 1 backtrack, 2 none */
   PetscInt          factorizations;
   PetscErrorCode    callback_error;
@@ -153,16 +158,24 @@ static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
 
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&t0));
-  /* KSPSetUp alone would not refactor once set up: set the operators again first. */
+  /* KSPSetUp alone would not refactor once set up: set the operators again first.  Between
+   * factorizations the PC is marked for reuse, so that a change of the matrix (the scaling's
+   * own Jacobian assembly) cannot make KSPSolve refactor behind the Newton's back: every
+   * factorization is one the driver decided and counted. */
+  PetscCall(KSPGetPC(nt->ksp, &pc));
+  PetscCall(PCSetReusePreconditioner(pc, PETSC_FALSE));
   PetscCall(KSPSetOperators(nt->ksp, M, M));
   PetscCall(KSPSetUp(nt->ksp));
-  PetscCall(KSPGetPC(nt->ksp, &pc));
+  PetscCall(PCSetReusePreconditioner(pc, PETSC_TRUE));
   PetscCall(PCGetFailedReasonRank(pc, &reason));
   PetscInt failed = reason != PC_NOERROR;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPIU_INT, MPI_MAX, nt->comm));
   PetscCall(PetscTime(&t1));
   if (nt->timers) nt->timers->factorization += t1 - t0;
   nt->factorizations++;
+  nt->held     = (PetscBool)!failed;
+  nt->age      = 0;
+  nt->held_key = nt->key;
   /* PETSc 3.18 keeps MUMPS's failed state (INFOG(1) < 0): the next numeric factorization
    * would be skipped without an error and the solve would fail in MUMPS.  A reset makes the
    * next factorization start from a fresh analysis. */
@@ -411,6 +424,7 @@ PetscErrorCode FsiNewtonCreate(MPI_Comm comm, Vec u_template, Mat J, FsiResidual
   nt->divergence_its  = 3;
   nt->max_it          = 20;
   nt->max_setup_calls = 1;
+  nt->refresh_contraction = 0.1;
   nt->globalization   = 0;
   nt->gmres_maxl      = 10;
   nt->gmres_eta       = 1e-6;
@@ -487,15 +501,16 @@ static PetscErrorCode SetUpGmres(FsiNewton nt)
 }
 
 #define P(field) offsetof(struct _n_FsiNewton, field)
-static const FsiParamList NewtonParams = {11,
+static const FsiParamList NewtonParams = {12,
                                           {{"-rtol", "relative tolerance on the scaled max-norm of the residual [-]", P(rtol), FSI_PARAM_REAL},
                                            {"-atol", "absolute tolerance on the scaled max-norm of the residual [-]", P(atol), FSI_PARAM_REAL},
                                            {"-stol", "relative step tolerance: a solve also converges when every field's Newton step is below stol of that field and the residual is at its round-off floor [-]", P(stol), FSI_PARAM_REAL},
                                            {"-floor_factor", "the residual is at its round-off floor when |F_i| <= floor_factor * machine epsilon * (the magnitude of row i's terms) [-]", P(floor_factor), FSI_PARAM_REAL},
                                            {"-divergence_its", "a solve diverges when its residual grows in this many consecutive iterations to above its initial value [-]", P(divergence_its), FSI_PARAM_INT},
                                            {"-max_it", "maximum Newton iterations per solve [-]", P(max_it), FSI_PARAM_INT},
-                                           {"-max_setup_calls", "Newton iterations between Jacobian rebuilds (1 = exact Newton) [-]", P(max_setup_calls), FSI_PARAM_INT},
-                                           {"-reuse_factorization", "start each solve with the previous solve's factored Jacobian [-]", P(reuse_factorization), FSI_PARAM_BOOL},
+                                           {"-max_setup_calls", "Newton iterations between Jacobian rebuilds at most (1 = exact Newton: a fresh Jacobian at every iteration) [-]", P(max_setup_calls), FSI_PARAM_INT},
+                                           {"-reuse_factorization", "start each solve with the previous solve's factored Jacobian (when max_setup_calls > 1) [-]", P(reuse_factorization), FSI_PARAM_BOOL},
+                                           {"-refresh_contraction", "with a reused Jacobian: refresh it when an iteration's contraction |F_k| / |F_k-1| of the scaled residual is above this [-]", P(refresh_contraction), FSI_PARAM_REAL},
                                            {"-monitor", "print each Newton iteration (scaled residual, relative step per field) and the test that ended the solve [-]", P(monitor), FSI_PARAM_BOOL},
                                            {"-gmres_maxl", "gmres: iterations allowed per Newton step before the preconditioner is refactored [-]", P(gmres_maxl), FSI_PARAM_INT},
                                            {"-gmres_eta", "gmres: relative tolerance of each linear solve (constant forcing term) [-]", P(gmres_eta), FSI_PARAM_REAL}}};
@@ -517,6 +532,7 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
   PetscCheck(nt->stol >= 0 && nt->stol < 1, nt->comm, PETSC_ERR_USER_INPUT, "the Newton step tolerance stol must lie in [0, 1) (got %g)", (double)nt->stol);
   PetscCheck(nt->floor_factor >= 1, nt->comm, PETSC_ERR_USER_INPUT, "the Newton floor factor must be at least 1 (got %g)", (double)nt->floor_factor);
   PetscCheck(nt->max_it >= 1 && nt->max_setup_calls >= 1 && nt->divergence_its >= 1, nt->comm, PETSC_ERR_USER_INPUT, "Newton iteration limits must be positive");
+  PetscCheck(nt->refresh_contraction > 0, nt->comm, PETSC_ERR_USER_INPUT, "-%srefresh_contraction must be positive (got %g)", prefix ? prefix : "", (double)nt->refresh_contraction);
   PetscCall(KSPSetOptionsPrefix(nt->ksp, prefix));
   PetscCall(KSPSetFromOptions(nt->ksp));
   PetscCall(PetscStrncpy(nt->name, prefix ? prefix : "", sizeof nt->name));
@@ -525,11 +541,26 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton nt, const char *prefix)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiNewtonSetReuse(FsiNewton nt, PetscBool reuse_factorization, PetscInt max_setup_calls)
+PetscErrorCode FsiNewtonSetReuse(FsiNewton nt, PetscBool reuse_factorization, PetscInt max_setup_calls, PetscReal refresh_contraction)
 {
   PetscFunctionBeginUser;
+  nt->refresh_contraction = refresh_contraction;
   nt->reuse_factorization = reuse_factorization;
   nt->max_setup_calls     = max_setup_calls;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton nt, PetscReal key)
+{
+  PetscFunctionBeginUser;
+  nt->key = key;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonInvalidate(FsiNewton nt)
+{
+  PetscFunctionBeginUser;
+  nt->held = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -705,12 +736,27 @@ static PetscErrorCode Judge(FsiNewton nt, PetscInt it, PetscReal fnorm, PetscRea
   PetscFunctionReturn(0);
 }
 
+/* Does the next iteration factor a fresh Jacobian, and why (newton.h)?  contraction: of the
+ * last iteration, |F_k| / |F_k-1| (0 before the solve's first). */
+static PetscBool NeedsRefresh(FsiNewton nt, PetscReal contraction, FsiNewtonRefreshReason *why)
+{
+  if (nt->max_setup_calls == 1) *why = FSI_NEWTON_REFRESH_EXACT;
+  else if (!nt->held) *why = FSI_NEWTON_REFRESH_NONE_HELD;
+  else if (PetscAbsReal(nt->held_key - nt->key) > 1e-9 * PetscMax(PetscAbsReal(nt->key), PetscAbsReal(nt->held_key))) *why = FSI_NEWTON_REFRESH_KEY; /* t_new - t_old of equal steps differs in its last bits */
+  else if (contraction > nt->refresh_contraction) *why = FSI_NEWTON_REFRESH_CONTRACTION;
+  else if (nt->age + 1 >= nt->max_setup_calls) *why = FSI_NEWTON_REFRESH_AGE;
+  else return PETSC_FALSE;
+  return PETSC_TRUE;
+}
+
 /* Newton iterations from U with one globalisation strategy; the iterate is nt->u_work.
- * exact: a fresh Jacobian at every iteration, whatever the reuse settings. */
-static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact, FsiNewtonResult *res)
+ * exact: a fresh Jacobian at every iteration, whatever the reuse settings, counted under
+ * exact_reason. */
+static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact, FsiNewtonRefreshReason exact_reason, FsiNewtonResult *res)
 {
   PetscBool admissible;
-  PetscInt  growth = 0, since_setup = 0;
+  PetscInt  growth = 0;
+  PetscReal contraction = 0; /* of the last iteration */
   PetscReal ratio[FSI_NEWTON_MAX_FIELDS] = {0}, step = PETSC_INFINITY;
   char      name[128];
 
@@ -735,12 +781,16 @@ static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact
     int             flag;
     const PetscReal fnorm_prev = res->fnorm;
     const PetscInt  before     = nt->factorizations;
-    PetscBool       done, setup;
-    if (nt->linear_solver == 1) setup = (PetscBool)(nt->factorizations == 0); /* gmres: KINSOL refreshes when a solve fails */
-    else setup = (PetscBool)(exact || since_setup + 1 >= nt->max_setup_calls || (it == 1 && !(nt->reuse_factorization && nt->factorizations > 0)));
+    PetscBool              done, setup;
+    FsiNewtonRefreshReason why = exact_reason;
+    if (nt->linear_solver == 1) { /* gmres: KINSOL refactors the preconditioner when a solve fails */
+      setup = (PetscBool)(nt->factorizations == 0);
+      why   = FSI_NEWTON_REFRESH_NONE_HELD;
+    } else setup = exact ? PETSC_TRUE : NeedsRefresh(nt, contraction, &why);
     PetscCall(VecCopy(nt->u_work, nt->u_prev));
     PetscCall(KinsolStep(nt, strategy, setup, res->tolerance, res, &flag));
-    since_setup = nt->factorizations > before ? 0 : since_setup + 1;
+    res->refreshes[why] += nt->factorizations - before;
+    if (nt->factorizations == before) nt->age++;
     if (flag < 0 && flag != KIN_MAXITER_REACHED) {
       const char *why = nt->callback_reason[0] ? nt->callback_reason : nt->last_message;
       PetscCall(PetscSNPrintf(res->reason, sizeof res->reason, "KINSOL failed: %s%s%s", FlagName(flag, name), why[0] ? ": " : "", why));
@@ -750,6 +800,7 @@ static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact
     PetscCall(CachedEvaluate(nt, nt->u_work, nt->F_cur, &admissible));
     PetscCheck(admissible, nt->comm, PETSC_ERR_PLIB, "KINSOL accepted an inadmissible state");
     PetscCall(ScaledNorm(nt, nt->F_cur, &res->fnorm));
+    contraction = fnorm_prev > 0 ? res->fnorm / fnorm_prev : 0;
     PetscCall(StepRatios(nt, ratio, &step));
     res->step_ratio = step;
     PetscCall(MonitorIteration(nt, it, res->fnorm, res->tolerance, ratio, (PetscBool)(nt->factorizations > before)));
@@ -766,6 +817,25 @@ static void AddCounts(FsiNewtonResult *to, const FsiNewtonResult *from)
   to->jacobian_evaluations += from->jacobian_evaluations;
   to->backtracks += from->backtracks;
   to->linear_iterations += from->linear_iterations;
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) to->refreshes[k] += from->refreshes[k];
+  to->fallback = (PetscBool)(to->fallback || from->fallback);
+  to->retried  = (PetscBool)(to->retried || from->retried);
+}
+
+/* The failed attempt in *res is retried from the same start U with a fresh Jacobian at every
+ * iteration (counted under `why`); the counts of both attempts are kept. */
+static PetscErrorCode Retry(FsiNewton nt, Vec U, int strategy, FsiNewtonRefreshReason why, const char *failed, const char *next, FsiNewtonResult *res)
+{
+  FsiNewtonResult first = *res;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(res, sizeof *res));
+  nt->last_message[0]    = 0;
+  nt->callback_reason[0] = 0;
+  if (nt->monitor) PetscCall(PetscPrintf(nt->comm, "    %s: %s failed (%s); %s from the same start\n", nt->name, failed, first.reason, next));
+  PetscCall(Iterate(nt, U, strategy, PETSC_TRUE, why, res));
+  AddCounts(res, &first);
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
@@ -778,19 +848,22 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   nt->callback_reason[0] = 0;
   nt->callback_error     = 0;
   nt->result             = res;
-  PetscCall(Iterate(nt, U, nt->globalization == 1 ? KIN_LINESEARCH : KIN_NONE, PETSC_FALSE, res));
+  if (!nt->reuse_factorization) nt->held = PETSC_FALSE; /* each solve starts with a fresh Jacobian */
+  const PetscBool reusing  = (PetscBool)(nt->max_setup_calls > 1 && nt->linear_solver == 0);
+  const int       strategy = nt->globalization == 1 ? KIN_LINESEARCH : KIN_NONE;
+  PetscCall(Iterate(nt, U, strategy, PETSC_FALSE, FSI_NEWTON_REFRESH_EXACT, res));
+  if (reusing && !res->converged && !res->initial_inadmissible) {
+    /* a reused factorization may be what failed: exact Newton's own sequence from here */
+    PetscCall(Retry(nt, U, strategy, FSI_NEWTON_REFRESH_RETRY, "the solve with a reused Jacobian", "a fresh Jacobian at every iteration", res));
+    res->retried = PETSC_TRUE;
+  }
   if (nt->globalization == 0 && !res->converged && !res->initial_inadmissible) {
     /* full Newton steps failed: the line search, from the same start, with the exact
-     * Jacobian at every iteration (a reused or lagged factorization may be what failed) */
-    FsiNewtonResult first = *res;
-    PetscCall(PetscMemzero(res, sizeof *res));
-    nt->last_message[0]    = 0;
-    nt->callback_reason[0] = 0;
-    if (nt->monitor) PetscCall(PetscPrintf(nt->comm, "    %s: full steps failed (%s); the line search from the same start\n", nt->name, first.reason));
-    PetscCall(Iterate(nt, U, KIN_LINESEARCH, PETSC_TRUE, res));
-    AddCounts(res, &first);
+     * Jacobian at every iteration */
+    PetscCall(Retry(nt, U, KIN_LINESEARCH, reusing ? FSI_NEWTON_REFRESH_RETRY : FSI_NEWTON_REFRESH_EXACT, "full steps", "the line search", res));
     res->fallback = PETSC_TRUE;
   }
+  if (!res->converged) nt->held = PETSC_FALSE; /* the next solve (a shorter step) starts fresh */
   nt->result          = NULL;
   res->factorizations = nt->factorizations - before;
   if (res->converged) {

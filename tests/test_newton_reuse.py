@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+"""The default Newton keeps its factored Jacobian (newton.h): it must lose nothing against
+exact Newton (-newton_max_setup_calls 1), and its refresh rules must fire when they should.
+
+1. The paper case on a coarse mesh (-mesh_size_factor 2), t in [0, 0.205] s (20 steps of
+   0.01 s and a last one of 0.005 s), default against exact Newton: every series value equal
+   to 10 rtol = 1e-7 of its column's scale (a vector's components relative to the vector:
+   the interface force's y component is 3e-5 of its x component).  Each Newton solve stops
+   at a scaled residual below rtol = 1e-8 of its start, a perturbation of the unknowns of
+   that order in their typical sizes; the two runs' states differ by no more.  And the
+   reuse is real: at most half the factorizations.
+2. The counts by reason add up to the factorizations; the shorter last step refreshes by
+   its key (the time scheme's shift); the contraction rule fires.
+3. After each checkpoint (-checkpoint_every 5: steps 5, 10, 15, 20) the next step starts
+   with a fresh factorization, as a restart would: none_held = 1 + 4.
+usage: test_newton_reuse.py STENOFSI SOURCE_DIR WORK_DIR"""
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+from checks import check, finish
+
+exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
+RTOL = 1e-8
+NOT_RESULTS = ('step', 'accepted', 'step_time_s', 'residual', 'newton_iterations', 'factorizations')
+PAIRS = (('_fx', '_fy'), ('_ux', '_uy'), ('_x', '_y'))
+
+
+def run(name, opts):
+    out = os.path.join(work, 'reuse_' + name)
+    shutil.rmtree(out, ignore_errors=True)
+    r = subprocess.run([exe, os.path.join(src, 'cases', 'paper.opts'), '-mesh_size_factor', '2', '-t_final', '0.205', '-output_every', '0', '-quiet', '-output_dir', out] + opts, capture_output=True, text=True)
+    check('%s: completes' % name, r.returncode == 0, r.stderr.strip()[-300:])
+    s = json.load(open(os.path.join(out, 'summary.json')))
+    rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
+    shutil.rmtree(out, ignore_errors=True)
+    return s, rows
+
+
+def scale(rows, col):
+    for x, y in PAIRS:
+        for suffix in (x, y):
+            base = col[:-len(suffix)]
+            if col.endswith(suffix) and base + x in rows[0] and base + y in rows[0]:
+                return max(math.hypot(float(r[base + x]), float(r[base + y])) for r in rows)
+    return max(abs(float(r[col])) for r in rows)
+
+
+s_def, rows_def = run('default', [])
+s_ex, rows_ex = run('exact', ['-newton_max_setup_calls', '1'])
+check('the same number of steps', len(rows_def) == len(rows_ex) == 22, '%d and %d rows' % (len(rows_def), len(rows_ex)))
+worst, where = 0.0, ''
+for col in rows_def[0]:
+    if col in NOT_RESULTS:
+        continue
+    sc = max(scale(rows_def, col), scale(rows_ex, col))
+    for i, (a, b) in enumerate(zip(rows_def, rows_ex)):
+        d = abs(float(a[col]) - float(b[col])) / sc if sc > 0 else 0.0
+        if d > worst:
+            worst, where = d, '%s, row %d' % (col, i)
+check('default (kept factorization) against exact Newton: every series value within 10 rtol of its scale', worst <= 10 * RTOL, '%.2e at %s' % (worst, where))
+f_def, f_ex = s_def['factorizations'], s_ex['factorizations']
+check('the default factors at most half as often as exact Newton', f_def <= 0.5 * f_ex, '%d against %d' % (f_def, f_ex))
+by = s_def['factorizations_by']
+check('the factorizations by reason add up', sum(by.values()) == f_def, '%s, total %d' % (by, f_def))
+check('exact Newton counts every factorization as exact', s_ex['factorizations_by']['exact'] == f_ex, str(s_ex['factorizations_by']))
+check('the shorter last step refreshes by its key (the shift)', by['key'] >= 1, str(by))
+check('the contraction rule fires', by['contraction'] >= 1, str(by))
+check('no solve needed the exact retry here', s_def['newton']['retried_exact'] == 0)
+
+s_ck, _ = run('checkpoints', ['-checkpoint_every', '5'])
+by = s_ck['factorizations_by']
+check('after each of the 4 checkpoints the next step factors afresh (none_held = 1 + 4)', by['none_held'] == 5, str(by))
+finish()
