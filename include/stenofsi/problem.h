@@ -133,7 +133,6 @@ struct _n_FsiProblem {
   /* the Jacobian's coordinate pattern (assemble.c), shared by every matrix of the problem */
   PetscCount   ncoo, coo_strong_offset;
   PetscCount  *coo_cell_offset; /* [ncells] */
-  PetscInt    *coo_i, *coo_j;
   PetscScalar *coo_values;
 
   FsiJacobianType jacobian_type;

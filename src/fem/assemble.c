@@ -294,11 +294,14 @@ PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx
   PetscFunctionReturn(0);
 }
 
-/* The matrix and its coordinate (COO) pattern, built once from the mesh: every (row, column)
- * pair an owned cell or a strong row can touch, whatever the context, so that the pattern
- * never changes and MUMPS keeps its symbolic factorization.  Each Jacobian assembly then
- * hands PETSc one array of values in the same order (MatSetValuesCOO): no searching. */
-static PetscErrorCode BuildCOO(FsiProblem prob)
+/* The matrix and its coordinate (COO) pattern, from the mesh: every (row, column) pair an
+ * owned cell or a strong row can touch, whatever the context, so that the pattern never
+ * changes and MUMPS keeps its symbolic factorization.  Each Jacobian assembly then hands
+ * PETSc one array of values in the same order (MatSetValuesCOO): no searching.  The cells'
+ * offsets and the values array are kept; the (row, column) indices only while a matrix is
+ * preallocated from them (PETSc keeps its own map), since at 16 bytes per entry they would
+ * be a third of the process's memory beside MUMPS's factors. */
+static PetscErrorCode COOOffsets(FsiProblem prob)
 {
   const FsiLayout     L   = prob->layout;
   const FsiCellSource src = {0}; /* structure only */
@@ -316,9 +319,16 @@ static PetscErrorCode BuildCOO(FsiProblem prob)
   prob->coo_strong_offset = n;
   n += 2 * L->nstrong;
   prob->ncoo = n;
-  PetscCall(PetscMalloc1(n, &prob->coo_i));
-  PetscCall(PetscMalloc1(n, &prob->coo_j));
   PetscCall(PetscCalloc1(n, &prob->coo_values));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode COOIndices(FsiProblem prob, PetscInt *coo_i, PetscInt *coo_j)
+{
+  const FsiLayout     L   = prob->layout;
+  const FsiCellSource src = {0};
+
+  PetscFunctionBeginUser;
   for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
     FsiCell cell;
     if (prob->part.cell_owner[c] != prob->part.rank) continue;
@@ -326,17 +336,17 @@ static PetscErrorCode BuildCOO(FsiProblem prob)
     const PetscCount off = prob->coo_cell_offset[c];
     for (PetscInt r = 0; r < cell.nslots; r++)
       for (PetscInt q = 0; q < cell.nslots; q++) {
-        prob->coo_i[off + r * cell.nslots + q] = cell.rows[r];
-        prob->coo_j[off + r * cell.nslots + q] = cell.cols[q];
+        coo_i[off + r * cell.nslots + q] = cell.rows[r];
+        coo_j[off + r * cell.nslots + q] = cell.cols[q];
       }
   }
   for (PetscInt k = 0; k < L->nstrong; k++) {
     const FsiStrongRow *st  = &L->strong[k];
     const PetscCount    off = prob->coo_strong_offset + 2 * k;
-    prob->coo_i[off]        = st->row;
-    prob->coo_j[off]        = st->row;
-    prob->coo_i[off + 1]    = st->kind == FSI_STRONG_KINEMATIC ? st->row : -1;
-    prob->coo_j[off + 1]    = st->kind == FSI_STRONG_KINEMATIC ? st->xi_col : -1;
+    coo_i[off]              = st->row;
+    coo_j[off]              = st->row;
+    coo_i[off + 1]          = st->kind == FSI_STRONG_KINEMATIC ? st->row : -1;
+    coo_j[off + 1]          = st->kind == FSI_STRONG_KINEMATIC ? st->xi_col : -1;
   }
   PetscFunctionReturn(0);
 }
@@ -348,14 +358,12 @@ PetscErrorCode FsiProblemCreateMatrix(FsiProblem prob, Mat *J)
   PetscInt       *i, *j;
 
   PetscFunctionBeginUser;
-  if (!prob->coo_i) PetscCall(BuildCOO(prob));
+  if (!prob->coo_cell_offset) PetscCall(COOOffsets(prob));
   PetscCall(MatCreate(prob->comm, J));
   PetscCall(MatSetType(*J, MATAIJ));
   PetscCall(MatSetSizes(*J, nown, nown, L->N, L->N));
-  /* MatSetPreallocationCOO may modify the index arrays it is given */
   PetscCall(PetscMalloc2(prob->ncoo, &i, prob->ncoo, &j));
-  PetscCall(PetscArraycpy(i, prob->coo_i, prob->ncoo));
-  PetscCall(PetscArraycpy(j, prob->coo_j, prob->ncoo));
+  PetscCall(COOIndices(prob, i, j));
   PetscCall(MatSetPreallocationCOO(*J, prob->ncoo, i, j));
   PetscCall(PetscFree2(i, j));
   PetscFunctionReturn(0);

@@ -379,8 +379,6 @@ PetscErrorCode FsiProblemDestroy(FsiProblem *prob)
   PetscCall(PetscFree(p->mu_hat_point));
   PetscCall(FsiHistoryDestroy(&p->history));
   PetscCall(PetscFree(p->coo_cell_offset));
-  PetscCall(PetscFree(p->coo_i));
-  PetscCall(PetscFree(p->coo_j));
   PetscCall(PetscFree(p->coo_values));
   PetscCall(PetscFree(p->ale_cell_factor));
   PetscCall(PetscFree(p->solid));

@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+"""Speed and memory, side by side in one run on one machine (docs/performance.md).
+
+Runs the cases below one after another, one process each (two for the MPI rows), and prints
+Markdown tables: time per step and its split (assembly, factorization, solve), Newton
+iterations and LU factorizations per step, peak resident memory of the process, and the
+ratios that the speed targets are stated in.  Sections (--only, comma separated):
+
+  paper   the paper case (cases/paper.opts), STEPS steps of 0.01 s: stenofsi monolithic with
+          its default Newton (the kept factorization), with exact Newton
+          (-newton_max_setup_calls 1), the partitioned explicit scheme; and the FreeFem++ peer
+          of the paper's staggered scheme (shared/peers/freefem, hmesh 5e-4, the same dt)
+          when FreeFem++ is installed (apt-get install freefem++ libfreefem++)
+  fsi1    Turek-Hron FSI1 in time (cases/turek_hron_fsi1_ramp.opts, 30 steps) at about
+          32 000 unknowns (-mesh_size_factor 0.85), default and exact Newton
+  size    cost against size: the paper case (10 steps) and the steady FSI1 at four mesh
+          sizes each, time per step (or per solve) and peak memory, with the exponents of a
+          least-squares fit t ~ N^a, m ~ N^b (m: the peak memory above the same case's
+          smallest run's, the process's fixed part taken out, and also the plain fit)
+  mpi     the paper case at -mesh_size_factor 0.5, 10 steps, on 1 and 2 MPI ranks
+
+usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--out DIR] [--freefem DIR]"""
+import argparse
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stenofsi_runs as sr  # noqa: E402
+
+p = argparse.ArgumentParser()
+p.add_argument('--only', default='paper,fsi1,size,mpi')
+p.add_argument('--steps', type=int, default=50)
+p.add_argument('--out', default=None, help='keep the runs here (default: a temporary directory)')
+p.add_argument('--freefem', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'freefem'))
+a = p.parse_args()
+sections = a.only.split(',')
+work = a.out or tempfile.mkdtemp(prefix='stenofsi_bench_')
+CASES = os.path.join(sr.ROOT, 'cases')
+EXACT = ['-newton_max_setup_calls', '1']
+
+
+def run_measured(cmd, env=None):
+    """Run cmd; returns (returncode, wall s, peak RSS of the process tree in MB, stderr)."""
+    t0 = time.time()
+    with tempfile.TemporaryFile() as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, env=env)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.time() - t0
+        err.seek(0)
+        text = err.read().decode(errors='replace')
+    rc = os.waitstatus_to_exitcode(status)
+    return rc, wall, usage.ru_maxrss / 1024.0, text
+
+
+def stenofsi(name, case, opts, ranks=1):
+    out = os.path.join(work, name)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [sr.EXE, os.path.join(CASES, case), '-output_dir', out, '-quiet', '-output_every', '0', '-output_times', ''] + opts
+    if ranks > 1:
+        cmd = ['mpiexec', '--allow-run-as-root', '--oversubscribe', '-n', str(ranks)] + cmd
+    rc, wall, rss, err = run_measured(cmd)
+    s = sr.summary(out)
+    if rc != 0 or s is None:
+        print('%s: failed (exit %d): %s' % (name, rc, err.strip()[-200:]), file=sys.stderr)
+        return None
+    n = max(s['steps'], 1)
+    w = s['wall_time_s']
+    r = {'name': name, 'unknowns': s['dofs'], 'steps': s['steps'], 'per_step': w['per_step'], 'assembly': w['assembly'] / n, 'factorization': w['factorization'] / n, 'solve': w['solve'] / n,
+         'newton': s['newton']['total'] / n, 'factorizations': s['factorizations'] / n, 'rss': rss, 'process': wall, 'summary': s}
+    print('%s: %.4f s/step, %d unknowns, %.0f MB' % (name, r['per_step'], r['unknowns'], rss), file=sys.stderr, flush=True)
+    return r
+
+
+def freefem(name, hmesh, steps):
+    script = os.path.join(a.freefem, 'run.sh')
+    if not (shutil.which('FreeFem++') and os.path.exists(script)):
+        return None
+    out = os.path.join(work, name)
+    shutil.rmtree(out, ignore_errors=True)
+    rc, wall, rss, err = run_measured(['bash', script, out, '-hmesh', '%g' % hmesh, '-T', '%g' % (steps * 0.01), '-dt', '0.01', '-verb', '0'])
+    log = open(os.path.join(out, 'log.txt')).read() if os.path.exists(os.path.join(out, 'log.txt')) else ''
+    t = re.search(r'TIMING .*?; (\d+) steps, wall/step ([0-9.eE+-]+) s, cpu/step ([0-9.eE+-]+) s \(fluid ([0-9.eE+-]+) s, wall Newton ([0-9.eE+-]+) s\)', log)
+    d = re.search(r'DOF NS=(\d+) wall=(\d+) ext=(\d+)', log)
+    if rc != 0 or not t or not d:
+        print('%s: failed (exit %d)' % (name, rc), file=sys.stderr)
+        return None
+    r = {'name': name, 'unknowns': sum(int(x) for x in d.groups()), 'steps': int(t.group(1)), 'per_step': float(t.group(2)), 'assembly': None, 'factorization': None, 'solve': None,
+         'newton': None, 'factorizations': None, 'rss': rss, 'process': wall, 'note': 'fluid %.3f s, wall Newton %.3f s per step' % (float(t.group(4)), float(t.group(5)))}
+    print('%s: %.4f s/step' % (name, r['per_step']), file=sys.stderr, flush=True)
+    return r
+
+
+def fmt(x, f='%.3f'):
+    return '–' if x is None else f % x
+
+
+def table(rows, ratios=()):
+    head = '| run | unknowns | s/step | assembly | factorization | solve | Newton its/step | LU/step | peak RSS (MB) | process (s) |' + ''.join(' %s |' % lab for lab, _ in ratios)
+    print(head)
+    print('|' + '---|' * (head.count('|') - 1))
+    for r in rows:
+        if r is None:
+            continue
+        line = '| %s | %d | %.4f | %s | %s | %s | %s | %s | %.0f | %.1f |' % (r['name'], r['unknowns'], r['per_step'], fmt(r['assembly']), fmt(r['factorization']), fmt(r['solve']), fmt(r['newton'], '%.2f'), fmt(r['factorizations'], '%.2f'), r['rss'], r['process'])
+        for _, ref in ratios:
+            line += ' %s |' % ('%.2f' % (r['per_step'] / ref['per_step']) if ref else '–')
+        print(line)
+    print('')
+
+
+def fit(xs, ys):
+    """The exponent a of y ~ x^a (least squares in log-log)."""
+    lx, ly = [math.log(x) for x in xs], [math.log(y) for y in ys]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    return sum((u - mx) * (v - my) for u, v in zip(lx, ly)) / sum((u - mx) ** 2 for u in lx)
+
+
+print('Machine: %s, %d cores; stenofsi %s\n' % (os.uname().nodename, os.cpu_count(), sr.EXE))
+if 'paper' in sections:
+    T = '%g' % (a.steps * 0.01)
+    rows = [stenofsi('paper, monolithic, default Newton', 'paper.opts', ['-t_final', T]),
+            stenofsi('paper, monolithic, exact Newton', 'paper.opts', ['-t_final', T] + EXACT),
+            stenofsi('paper, partitioned explicit', 'paper.opts', ['-t_final', T, '-scheme', 'partitioned', '-coupling', 'explicit']),
+            freefem('FreeFem++ peer (hmesh 5e-4)', 5e-4, a.steps)]
+    print('## The paper case, %d steps of 0.01 s\n' % a.steps)
+    table(rows, [('/ FreeFem++', rows[3]), ('/ partitioned', rows[2])])
+    if rows[3] is None:
+        print('(FreeFem++ is not installed: apt-get install freefem++ libfreefem++)\n')
+    if rows[0]:
+        print('default Newton: factorizations by reason %s\n' % rows[0]['summary']['factorizations_by'])
+if 'fsi1' in sections:
+    rows = [stenofsi('FSI1 in time, default Newton', 'turek_hron_fsi1_ramp.opts', ['-t_final', '0.3', '-mesh_size_factor', '0.85']),
+            stenofsi('FSI1 in time, exact Newton', 'turek_hron_fsi1_ramp.opts', ['-t_final', '0.3', '-mesh_size_factor', '0.85'] + EXACT)]
+    print('## Turek-Hron FSI1 in time (inflow ramped), 30 steps of 0.01 s\n')
+    table(rows)
+if 'size' in sections:
+    for label, case, opts, factors in (('paper case, 10 steps', 'paper.opts', ['-t_final', '0.1'], (2, 1, 0.5, 0.35)),
+                                       ('steady FSI1, one solve', 'turek_hron_fsi1.opts', [], (1, 0.5, 0.25, 0.125))):
+        rows = [stenofsi('%s, mesh size factor %g' % (label, f), case, opts + ['-mesh_size_factor', '%g' % f]) for f in factors]
+        rows = [r for r in rows if r]
+        print('## Cost against size: %s\n' % label)
+        table(rows)
+        if len(rows) >= 3:
+            N = [r['unknowns'] for r in rows]
+            per = [r['per_step'] for r in rows]
+            rss = [r['rss'] for r in rows]
+            print('unknowns %d to %d (x%.0f): time per step ~ N^%.2f; peak memory ~ N^%.2f (above the smallest run\'s %.0f MB: ~ N^%s)\n' % (
+                N[0], N[-1], N[-1] / N[0], fit(N, per), fit(N, rss), rss[0],
+                '%.2f' % fit(N[1:], [m - rss[0] for m in rss[1:]]) if all(m > rss[0] for m in rss[1:]) else '–'))
+if 'mpi' in sections:
+    rows = [stenofsi('paper 0.5, %d rank%s' % (n, 's' if n > 1 else ''), 'paper.opts', ['-t_final', '0.1', '-mesh_size_factor', '0.5'], ranks=n) for n in (1, 2)]
+    print('## MPI: the paper case at -mesh_size_factor 0.5, 10 steps\n')
+    table(rows)
+    if all(rows):
+        s1, s2 = rows[0]['summary'], rows[1]['summary']
+        print('speed-up %.2f (factorization %.2f, assembly %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
+            rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'],
+            s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
+if not a.out:
+    shutil.rmtree(work, ignore_errors=True)
