@@ -45,6 +45,11 @@ CASES = os.path.join(sr.ROOT, 'cases')
 EXACT = ['-newton_max_setup_calls', '1']
 
 
+def slug(name):
+    """A directory name for a run's label (FreeFem++ cannot open paths with spaces)."""
+    return re.sub(r'[^A-Za-z0-9.]+', '_', name).strip('_')
+
+
 def run_measured(cmd, env=None):
     """Run cmd; returns (returncode, wall s, peak RSS of the process tree in MB, stderr)."""
     t0 = time.time()
@@ -59,7 +64,7 @@ def run_measured(cmd, env=None):
 
 
 def stenofsi(name, case, opts, ranks=1):
-    out = os.path.join(work, name)
+    out = os.path.join(work, slug(name))
     shutil.rmtree(out, ignore_errors=True)
     cmd = [sr.EXE, os.path.join(CASES, case), '-output_dir', out, '-quiet', '-output_every', '0', '-output_times', ''] + opts
     if ranks > 1:
@@ -81,7 +86,7 @@ def freefem(name, hmesh, steps):
     script = os.path.join(a.freefem, 'run.sh')
     if not (shutil.which('FreeFem++') and os.path.exists(script)):
         return None
-    out = os.path.join(work, name)
+    out = os.path.join(work, slug(name))
     shutil.rmtree(out, ignore_errors=True)
     rc, wall, rss, err = run_measured(['bash', script, out, '-hmesh', '%g' % hmesh, '-T', '%g' % (steps * 0.01), '-dt', '0.01', '-verb', '0'])
     log = open(os.path.join(out, 'log.txt')).read() if os.path.exists(os.path.join(out, 'log.txt')) else ''

@@ -63,7 +63,8 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, PetscReal dt)
   PetscReal   size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  if (m->scaled_dt != dt) {
+  /* dt of equal steps, t_new - t_old, differs in its last bits: that is not a new step size */
+  if (PetscAbsReal(m->scaled_dt - dt) > 1e-9 * dt) {
     PetscBool admissible;
     PetscCall(FsiProblemResidual(prob, &m->solve.ctx, U, m->fscale, &admissible)); /* a check of the guess */
     PetscCheck(admissible, prob->comm, PETSC_ERR_NOT_CONVERGED, "the state at t = %g s is inadmissible", (double)(m->solve.ctx.time->t - dt));
