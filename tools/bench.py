@@ -136,7 +136,7 @@ if 'paper' in sections:
     print('## The paper case, %d steps of 0.01 s\n' % a.steps)
     table(rows, [('/ FreeFem++', rows[3]), ('/ partitioned', rows[2])])
     if rows[3] is None:
-        print('(FreeFem++ is not installed: apt-get install freefem++ libfreefem++)\n')
+        print('(the FreeFem++ peer did not run: %s)\n' % ('see the log in its run directory' if shutil.which('FreeFem++') else 'FreeFem++ is not installed: apt-get install freefem++ libfreefem++'))
     if rows[0]:
         print('default Newton: factorizations by reason %s\n' % rows[0]['summary']['factorizations_by'])
 if 'fsi1' in sections:
