@@ -192,7 +192,7 @@ static PetscErrorCode RunRecord(FsiRun run, FsiCheckpoint *ck)
   PetscCheck(ident[2] == size, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written by %d processes: restart it on %d", ck->path, (int)ident[2], (int)ident[2]);
   PetscReal  elapsed = now - run->t_start;
   PetscReal *reals[] = {&run->t, &elapsed, &tm->assembly, &tm->factorization, &tm->solve, &tm->output};
-  PetscInt  *ints[]  = {&run->steps, &run->newton_total, &run->newton_max, &run->factorizations, &run->snapshot_count, &run->coupling_total, &run->coupling_max, &run->newton_by[1], &run->newton_by[2], &run->newton_by[3]};
+  PetscInt  *ints[]  = {&run->steps, &run->newton_total, &run->newton_max, &run->factorizations, &run->snapshot_count, &run->coupling_total, &run->coupling_max, &run->newton_by[1], &run->newton_by[2], &run->newton_by[3], &run->newton_retries};
   PetscReal  rbuf[PETSC_STATIC_ARRAY_LENGTH(reals)];
   PetscInt   ibuf[PETSC_STATIC_ARRAY_LENGTH(ints)];
   for (size_t k = 0; k < PETSC_STATIC_ARRAY_LENGTH(reals); k++) rbuf[k] = *reals[k];
@@ -200,14 +200,7 @@ static PetscErrorCode RunRecord(FsiRun run, FsiCheckpoint *ck)
   PetscCall(FsiCheckpointReals(ck, "clock", PETSC_STATIC_ARRAY_LENGTH(reals), rbuf));
   if (!ck->writing) PetscCheck(run->c.t_final > rbuf[0] + 1e-9 * run->c.dt, run->comm, PETSC_ERR_USER_INPUT, "-t_final (%g s) is not after the checkpoint's time %g s: nothing to continue", (double)run->c.t_final, (double)rbuf[0]);
   PetscCall(FsiCheckpointInts(ck, "counters", PETSC_STATIC_ARRAY_LENGTH(ints), ibuf));
-  PetscInt refresh_buf[FSI_NEWTON_NREFRESH + 1];
-  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) refresh_buf[k] = run->refreshes[k];
-  refresh_buf[FSI_NEWTON_NREFRESH] = run->newton_retries;
-  PetscCall(FsiCheckpointInts(ck, "factorizations_by", FSI_NEWTON_NREFRESH + 1, refresh_buf));
-  if (!ck->writing) {
-    for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) run->refreshes[k] = refresh_buf[k];
-    run->newton_retries = refresh_buf[FSI_NEWTON_NREFRESH];
-  }
+  PetscCall(FsiCheckpointInts(ck, "factorizations_by", FSI_NEWTON_NREFRESH, run->refreshes));
   if (!ck->writing) {
     for (size_t k = 0; k < PETSC_STATIC_ARRAY_LENGTH(reals); k++) *reals[k] = rbuf[k];
     for (size_t k = 0; k < PETSC_STATIC_ARRAY_LENGTH(ints); k++) *ints[k] = ibuf[k];

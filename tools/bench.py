@@ -50,11 +50,11 @@ def slug(name):
     return re.sub(r'[^A-Za-z0-9.]+', '_', name).strip('_')
 
 
-def run_measured(cmd, env=None):
+def run_measured(cmd):
     """Run cmd; returns (returncode, wall s, peak RSS of the process tree in MB, stderr)."""
     t0 = time.time()
     with tempfile.TemporaryFile() as err:
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, env=env)
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
         _, status, usage = os.wait4(proc.pid, 0)
         wall = time.time() - t0
         err.seek(0)
@@ -96,7 +96,7 @@ def freefem(name, hmesh, steps):
         print('%s: failed (exit %d)' % (name, rc), file=sys.stderr)
         return None
     r = {'name': name, 'unknowns': sum(int(x) for x in d.groups()), 'steps': int(t.group(1)), 'per_step': float(t.group(2)), 'assembly': None, 'factorization': None, 'solve': None,
-         'newton': None, 'factorizations': None, 'rss': rss, 'process': wall, 'note': 'fluid %.3f s, wall Newton %.3f s per step' % (float(t.group(4)), float(t.group(5)))}
+         'newton': None, 'factorizations': None, 'rss': rss, 'process': wall}
     print('%s: %.4f s/step' % (name, r['per_step']), file=sys.stderr, flush=True)
     return r
 

@@ -6,8 +6,11 @@ minimum is the least disturbed by other load on the machine), the assembly and
 factorization parts, and whether the runs'
 series agree (largest relative difference of any series.csv value, relative to its column).
 
-usage: tools/compare_builds.py EXE_A EXE_B [REPEATS] [CASE-SUBSTRING]
-  e.g. tools/compare_builds.py /work/ref9/build/stenofsi build/stenofsi 3"""
+usage: tools/compare_builds.py EXE_A EXE_B [REPEATS] [CASE-SUBSTRING] [-- OPTIONS_FOR_B...]
+  e.g. git worktree add ../old COMMIT && (cd ../old && tools/build.sh build) &&
+       tools/compare_builds.py ../old/build/stenofsi build/stenofsi 3 '' -- -newton_max_setup_calls 1
+Each build runs with its own defaults; options after -- go to build B only (above: exact
+Newton, to compare with a build from before the kept factorization became the default)."""
 import csv
 import json
 import os
@@ -24,8 +27,8 @@ CASES = [('paper, t_final 0.3 s', ['cases/paper.opts', '-t_final', '0.3']),
          ('soft wall, partitioned', ['cases/paper_soft_wall.opts', '-scheme', 'partitioned'])]
 
 
-def one(exe, args, out):
-    cmd = [exe] + [os.path.join(ROOT, a) if a.startswith('cases/') else a for a in args] + ['-quiet', '-output_dir', out]
+def one(exe, args, out, extra):
+    cmd = [exe] + [os.path.join(ROOT, a) if a.startswith('cases/') else a for a in args] + list(extra) + ['-quiet', '-output_dir', out]
     t0 = time.time()
     subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     s = json.load(open(os.path.join(out, 'summary.json')))
@@ -52,10 +55,11 @@ def worst_difference(a, b):
 
 
 def main():
-    exe_a, exe_b = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
-    only = sys.argv[4] if len(sys.argv) > 4 else ''
-    print('A = %s\nB = %s\n%d runs each, alternating; s/step median (min); assembly and factorization s/step, medians\n' % (exe_a, exe_b, repeats))
+    argv, b_options = (sys.argv[:sys.argv.index('--')], sys.argv[sys.argv.index('--') + 1:]) if '--' in sys.argv else (sys.argv, [])
+    exe_a, exe_b = os.path.abspath(argv[1]), os.path.abspath(argv[2])
+    repeats = int(argv[3]) if len(argv) > 3 else 3
+    only = argv[4] if len(argv) > 4 else ''
+    print('A = %s\nB = %s %s\n%d runs each, alternating; s/step median (min); assembly and factorization s/step, medians\n' % (exe_a, exe_b, ' '.join(b_options), repeats))
     print('| case | A s/step | B s/step | B/A median | B/A min | A assembly | B assembly | A factorization | B factorization | max rel diff |')
     print('|---|---|---|---|---|---|---|---|---|---|')
     with tempfile.TemporaryDirectory() as tmp:
@@ -64,8 +68,8 @@ def main():
                 continue
             ta, tb, rows = [], [], {}
             for k in range(repeats):
-                for tag, exe, acc in (('a', exe_a, ta), ('b', exe_b, tb)):
-                    t, _, rows[tag] = one(exe, args, os.path.join(tmp, '%s%d' % (tag, k)))
+                for tag, exe, acc, extra in (('a', exe_a, ta, []), ('b', exe_b, tb, b_options)):
+                    t, _, rows[tag] = one(exe, args, os.path.join(tmp, '%s%d' % (tag, k)), extra)
                     acc.append(t)
             med = lambda acc, i: statistics.median(x[i] for x in acc)
             low = lambda acc, i: min(x[i] for x in acc)

@@ -110,18 +110,13 @@ static inline void FsiContractVector(FsiContractMode mode, PetscReal w, const Pe
       }
     return;
   }
-  /* The hot loop of every Jacobian column (inline, so that a NULL f0 and the stride fold
-   * away): the integrand copied to locals first, as out may not alias it; the terms summed in
-   * the magnitude loop's order (f0 N first). */
-  PetscReal g0[FSI_DIM], g1[FSI_DIM][FSI_DIM];
-  for (PetscInt c = 0; c < FSI_DIM; c++) {
-    g0[c] = f0 ? f0[c] : 0;
-    for (PetscInt d = 0; d < FSI_DIM; d++) g1[c][d] = f1[c][d];
-  }
+  /* The hot loop of every Jacobian column: inline, so that a NULL f0 and the stride fold
+   * away, and out restrict, so that its stores do not force f1 and the basis to be reloaded;
+   * the terms summed in the magnitude loop's order (f0 N first). */
   for (PetscInt a = 0; a < FSI_P2_NB; a++)
     for (PetscInt c = 0; c < FSI_DIM; c++) {
-      PetscReal sum = f0 ? g0[c] * pb->N2[a] : 0;
-      for (PetscInt d = 0; d < FSI_DIM; d++) sum += g1[c][d] * pb->dN2x[a][d];
+      PetscReal sum = f0 ? f0[c] * pb->N2[a] : 0;
+      for (PetscInt d = 0; d < FSI_DIM; d++) sum += f1[c][d] * pb->dN2x[a][d];
       out[stride * (FSI_DIM * a + c)] += w * sum;
     }
 }

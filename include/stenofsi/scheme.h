@@ -51,6 +51,9 @@ PetscErrorCode FsiSchemeCheckpoint(FsiScheme scheme, FsiCheckpoint *ck);
 /* A lagged viscosity law's coefficient of the step, from the previous state; st->fatal when
  * the history law breaks down (not a matter of the step size). */
 PetscErrorCode FsiSchemeLaggedViscosity(FsiProblem prob, Vec U_old, PetscReal t_new, FsiStepStats *st);
+/* One Newton solve's counts by kind into the step's: the test that ended it, its
+ * factorizations by reason, whether it was retried exact. */
+void FsiStepStatsAddSolve(FsiStepStats *st, const FsiNewtonResult *res);
 PetscErrorCode FsiSchemeDestroy(FsiScheme *scheme);
 
 /* The argument of the Newton callbacks: a problem and the context of its assembly. */

@@ -47,6 +47,15 @@ struct _n_FsiTimeIntegrator {
   FsiTimeDerivative       derivative;                    /* of the step in progress */
 };
 
+/* Is dt_new another step size than dt_old?  Not when they differ by rounding only: the step
+ * to the grid time (k + 1) dt is t_new - t_old, which for equal steps differs in its last
+ * bits.  What depends on the step size (the scaling's Jacobian row maxima) is recomputed only
+ * for another one. */
+static inline PetscBool FsiTimeStepChanged(PetscReal dt_old, PetscReal dt_new)
+{
+  return (PetscBool)(PetscAbsReal(dt_new - dt_old) > 1e-9 * PetscAbsReal(dt_new));
+}
+
 /* name: "steady" or "backward_euler" (the table in time.c) */
 PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTimeIntegrator *ti);
 PetscErrorCode FsiTimeIntegratorDestroy(FsiTimeIntegrator *ti);

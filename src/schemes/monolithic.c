@@ -63,8 +63,7 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, PetscReal dt)
   PetscReal   size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  /* dt of equal steps, t_new - t_old, differs in its last bits: that is not a new step size */
-  if (PetscAbsReal(m->scaled_dt - dt) > 1e-9 * dt) {
+  if (FsiTimeStepChanged(m->scaled_dt, dt)) {
     PetscBool admissible;
     PetscCall(FsiProblemResidual(prob, &m->solve.ctx, U, m->fscale, &admissible)); /* a check of the guess */
     PetscCheck(admissible, prob->comm, PETSC_ERR_NOT_CONVERGED, "the state at t = %g s is inadmissible", (double)(m->solve.ctx.time->t - dt));
@@ -89,9 +88,7 @@ static PetscErrorCode CopyResult(const FsiNewtonResult *res, FsiStepStats *st)
   st->residual          = res->fnorm;
   st->tolerance         = res->tolerance;
   st->converged         = res->converged;
-  st->converged_by[res->converged_by]++;
-  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) st->refreshes[k] += res->refreshes[k];
-  st->retries += res->retried ? 1 : 0;
+  FsiStepStatsAddSolve(st, res);
   st->nhistory = res->nhistory;
   PetscCall(PetscArraycpy(st->history, res->history, res->nhistory));
   PetscCall(PetscStrncpy(st->reason, res->reason, sizeof st->reason));

@@ -169,9 +169,7 @@ static PetscErrorCode BlockStep(FsiBlock b, const char *name, const FsiAssemblyC
   st->factorizations += res.factorizations;
   st->backtracks += res.backtracks;
   st->residual = PetscMax(st->residual, res.fnorm);
-  st->converged_by[res.converged_by]++;
-  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) st->refreshes[k] += res.refreshes[k];
-  st->retries += res.retried ? 1 : 0;
+  FsiStepStatsAddSolve(st, &res);
   *ok = res.converged;
   if (!res.converged) PetscCall(PetscSNPrintf(st->reason, sizeof st->reason, "%s solve: %s", name, res.reason));
   PetscFunctionReturn(0);
@@ -187,7 +185,7 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, const FsiTimeDerivati
   PetscReal                size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  if (m->scaled_dt != td->dt) {
+  if (FsiTimeStepChanged(m->scaled_dt, td->dt)) {
     PetscCall(FsiProblemJacobian(prob, &all, U, m->J_full));
     PetscCall(FsiProblemJacobianRowMax(prob, m->J_full, m->rowmax));
     m->scaled_dt = td->dt;

@@ -189,3 +189,10 @@ PetscErrorCode FsiProblemNewtonScalingAt(FsiProblem prob, const FsiAssemblyConte
   PetscCall(VecDestroy(&rowmax));
   PetscFunctionReturn(0);
 }
+
+void FsiStepStatsAddSolve(FsiStepStats *st, const FsiNewtonResult *res)
+{
+  st->converged_by[res->converged_by]++;
+  for (PetscInt k = 0; k < FSI_NEWTON_NREFRESH; k++) st->refreshes[k] += res->refreshes[k];
+  st->retries += res->retried ? 1 : 0;
+}
