@@ -35,6 +35,72 @@ static PetscBool InDisc(const PetscReal x[2], PetscReal cx, PetscReal cy, PetscR
   return (PetscBool)(PetscSqr(x[0] - cx) + PetscSqr(x[1] - cy) < r * r);
 }
 
+/* A'. The fraction rule.  (1) Cells' shares computed from time averages at the quadrature
+ * points (the history, filled with cell-constant values): each share is 0 or 1, the point
+ * measures equal the cell unions' areas, and the zone equals the mean rule's.  (2) A cell half
+ * of whose area is in D_mu and the other half in D_v (shares 0.6, 0.6, both 0.2) belongs to
+ * D_mu and D_v but not to I; with shares 0.6 everywhere the zone is unchanged. */
+static PetscErrorCode FractionRule(FsiMesh mesh, FsiProblem prob, const PetscReal *mu_bar, const PetscReal *speed_bar, const PetscInt *expect, const FsiZoneParams *zp_mean)
+{
+  const PetscInt nc = mesh->ncells, nq = prob->tab.q.n;
+  PetscReal     *mu_q, *speed_q, *frac, area_dmu = 0, area_both = 0;
+  PetscInt       bad = 0;
+  FsiZone        z;
+  FsiZoneParams  zp = *zp_mean;
+
+  zp.keep_all = PETSC_FALSE; /* the expected zone: downstream of the crest */
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc3(nc * nq, &mu_q, nc * nq, &speed_q, 3 * nc, &frac));
+  /* the pushed values: 0.05 / 0.01 Pa s, 1e-4 / 1e-2 m/s; after 200 pushes the averages are
+   * within 0.3 % of them whatever the rest viscosity, on the same side of the thresholds */
+  for (PetscInt c = 0; c < nc; c++)
+    for (PetscInt q = 0; q < nq; q++) {
+      mu_q[c * nq + q]    = mu_bar[c] > zp.mu_th ? 0.05 : 0.01;
+      speed_q[c * nq + q] = speed_bar[c] < zp.v_th ? 1e-4 : 1e-2;
+    }
+  for (int k = 0; k < 200; k++) PetscCall(FsiHistoryPush(prob->history, mu_q, speed_q));
+  PetscCall(FsiProblemCellFractions(prob, zp.mu_th, zp.v_th, frac, frac + nc, frac + 2 * nc));
+  for (PetscInt c = 0; c < nc; c++) {
+    const PetscReal *a = &mesh->x[2 * mesh->cells[6 * c]], *b = &mesh->x[2 * mesh->cells[6 * c + 1]], *d = &mesh->x[2 * mesh->cells[6 * c + 2]];
+    const PetscReal  area = 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]));
+    const PetscBool  in_mu = (PetscBool)(mu_bar[c] > zp.mu_th), in_v = (PetscBool)(speed_bar[c] < zp.v_th);
+    if (PetscAbsReal(frac[c] - in_mu) > 1e-14 || PetscAbsReal(frac[nc + c] - in_v) > 1e-14 || PetscAbsReal(frac[2 * nc + c] - (in_mu && in_v)) > 1e-14) bad++;
+    area_dmu += in_mu ? area : 0;
+    area_both += (in_mu && in_v) ? area : 0;
+  }
+  CHECK_LE("fraction rule: cells whose shares at the quadrature points are not the cell-constant sets' 0 or 1", bad, 0);
+  zp.rule     = 1;
+  zp.fraction = 0.5;
+  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar, .frac_dmu = frac, .frac_dv = frac + nc, .frac_both = frac + 2 * nc}, &zp, &z));
+  bad = 0;
+  for (PetscInt c = 0; c < nc; c++) bad += z.in_zone[c] != expect[c];
+  CHECK_LE("fraction rule: cells of R_s that differ from the expected zone (shares from the history)", bad, 0);
+  CHECK_LE("fraction rule: point measures of D_mu and of I against the cell unions' areas", PetscMax(PetscAbsReal(z.points_dmu - area_dmu) / area_dmu, PetscAbsReal(z.points_both - area_both) / area_both), 1e-13);
+  PetscCall(FsiZoneDestroy(&z));
+  /* (2) D_mu and D_v each hold 0.6 of every cell of the expected zone, their overlap 0.2 */
+  for (PetscInt c = 0; c < nc; c++) {
+    frac[c] = frac[nc + c] = expect[c] ? 0.6 : 0.0;
+    frac[2 * nc + c]       = expect[c] ? 0.2 : 0.0;
+  }
+  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar, .frac_dmu = frac, .frac_dv = frac + nc, .frac_both = frac + 2 * nc}, &zp, &z));
+  PetscInt in_sets = 0, in_i = 0;
+  for (PetscInt c = 0; c < nc; c++) {
+    in_sets += expect[c] && z.in_dmu[c] && z.in_dv[c];
+    in_i += z.in_both[c];
+  }
+  CHECK_TRUE("fraction rule: cells 0.6 in D_mu and 0.6 in D_v but 0.2 in both belong to D_mu and D_v, not to I (empty zone)", in_sets > 0 && in_i == 0 && z.ncells == 0);
+  PetscCall(FsiZoneDestroy(&z));
+  for (PetscInt c = 0; c < nc; c++) frac[2 * nc + c] = frac[c];
+  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar, .frac_dmu = frac, .frac_dv = frac + nc, .frac_both = frac + 2 * nc}, &zp, &z));
+  bad = 0;
+  for (PetscInt c = 0; c < nc; c++) bad += z.in_zone[c] != expect[c];
+  CHECK_LE("fraction rule: shares 0.6 >= 0.5 in every set of the expected cells give the expected zone", bad, 0);
+  PetscCall(FsiZoneDestroy(&z));
+  PetscCall(PetscFree3(mu_q, speed_q, frac));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Detection(void)
 {
   FsiMesh         mesh;
@@ -65,7 +131,7 @@ static PetscErrorCode Detection(void)
     PetscInt *expect = pass ? expect_all : expect_down, bad = 0, n1 = 0, n2 = 0;
     PetscReal area = 0;
     zp.keep_all    = pass ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(FsiZoneDetect(mesh, prob->layout->roles, mu_bar, speed_bar, &zp, &z));
+    PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar}, &zp, &z));
     for (PetscInt c = 0; c < nc; c++) {
       if (z.in_zone[c] != expect[c]) bad++;
       if (!expect[c]) continue;
@@ -92,6 +158,7 @@ static PetscErrorCode Detection(void)
     }
     PetscCall(FsiZoneDestroy(&z));
   }
+  PetscCall(FractionRule(mesh, prob, mu_bar, speed_bar, expect_down, &zp));
   PetscCall(PetscFree4(mu_bar, speed_bar, expect_down, expect_all));
   PetscCall(FsiProblemDestroy(&prob));
   PetscFunctionReturn(0);
@@ -172,9 +239,9 @@ static PetscErrorCode Rupture(PetscReal nu, PetscInt n, PetscReal *l2, PetscReal
   FsiZoneParams zp = {.enabled = PETSC_TRUE, .mu_th = 0.5, .v_th = 0.5, .crest_x = -1, .keep_all = PETSC_TRUE, .E = E, .nu = nu};
   FsiZone       z;
   FsiRupture    r;
-  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, mu_bar, speed_bar, &zp, &z));
+  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar}, &zp, &z));
   PetscCheck(z.ncells == mesh->ncells && z.ngamma1 == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected zone");
-  PetscCall(FsiRuptureCreate(prob, &z, E, nu, &r));
+  PetscCall(FsiRuptureCreate(prob, &z, E, nu, 0, &r));
   PetscCall(FsiRuptureSetVerification(r, Dirichlet, BodyForce, &l));
   PetscScalar     *u;
   FsiRuptureResult res;
@@ -231,7 +298,7 @@ static PetscErrorCode ProductionPath(void)
   }
   FsiZoneParams zp = {.enabled = PETSC_TRUE, .mu_th = 0.04, .v_th = 1e-3, .crest_x = 0, .keep_all = PETSC_FALSE, .E = E, .nu = nu};
   FsiZone       z;
-  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, mu_bar, speed_bar, &zp, &z));
+  PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar}, &zp, &z));
   CHECK_TRUE("production path: the zone is the block of 48 cells, with Gamma_1 (top and sides) and Gamma_2 (bottom)", z.ncells == 48 && z.ngamma1 == 14 && z.ngamma2 == 8);
   /* the state: Couette flow, p = 0, every node displaced by c */
   PetscScalar *u;
@@ -244,7 +311,7 @@ static PetscErrorCode ProductionPath(void)
   FsiRupture       r;
   FsiRuptureResult res;
   PetscReal        l2, h1;
-  PetscCall(FsiRuptureCreate(prob, &z, E, nu, &r));
+  PetscCall(FsiRuptureCreate(prob, &z, E, nu, 0.1, &r));
   PetscCall(FsiRuptureSolve(r, u, u, &res));
   PetscCall(FsiRuptureErrors(r, SimpleShear, (void *)&mu_c, &l2, &h1));
   const PetscReal umax = PetscSqrtReal(PetscSqr(wall_shift[0] + tau / mu_c * 0.375) + PetscSqr(wall_shift[1])), gmax = tau / mu_c;
@@ -254,6 +321,16 @@ static PetscErrorCode ProductionPath(void)
   CHECK_LE("production path: gradient error / (|grad u| sqrt(area))", h1 / (gmax * PetscSqrtReal(res.area)), 1e-8);
   CHECK_LE("production path: mean force on Gamma_1 against (tau / 1.75, 0)", (PetscAbsReal(res.force_gamma1[0] - tau / 1.75) + PetscAbsReal(res.force_gamma1[1])) / (tau / 1.75), 1e-12);
   CHECK_LE("production path: clot sigma_max against tau (mean on Gamma_1 and largest)", PetscMax(PetscAbsReal(res.smax_mean_gamma1 - tau), PetscAbsReal(res.smax_max_zone - tau)) / tau, 1e-8);
+  CHECK_LE("production path: sigma_max's mean, root mean square over R_s and maximum 0.1 away from the corners against tau", PetscMax(PetscMax(PetscAbsReal(res.smax_mean_zone - tau), PetscAbsReal(res.smax_l2_zone - tau)), PetscAbsReal(res.smax_max_away - tau)) / tau, 1e-8);
+  {
+    PetscInt         nk;
+    const PetscReal *xk;
+    PetscCall(FsiRuptureCorners(r, &nk, &xk));
+    for (PetscInt k = 0; k < nk; k++) PetscPrintf(PETSC_COMM_WORLD, "     production path: corner (%.17g, %.17g)\n", (double)xk[2 * k], (double)xk[2 * k + 1]);
+    /* gmsh places the mesh's vertices at x = 1.5, 2.5 to about 4e-12 */
+    CHECK_TRUE("production path: two corners, where Gamma_1 (the sides) meets Gamma_2 (the bottom): (1.5, 0) and (2.5, 0) to 1e-10",
+               nk == 2 && PetscAbsReal(xk[1]) + PetscAbsReal(xk[3]) < 1e-10 && PetscAbsReal(PetscMin(xk[0], xk[2]) - 1.5) < 1e-10 && PetscAbsReal(PetscMax(xk[0], xk[2]) - 2.5) < 1e-10);
+  }
   CHECK_LE("production path: |u| on Gamma_2 against |xi| = |c| (u = xi imposed)", PetscAbsReal(res.u_mean_gamma2 - PetscSqrtReal(PetscSqr(wall_shift[0]) + PetscSqr(wall_shift[1]))) / 2.2e-9, 1e-12);
   PetscCall(PetscFree(u));
   PetscCall(FsiRuptureDestroy(&r));

@@ -206,6 +206,10 @@ PetscErrorCode FsiProblemAcceptStep(FsiProblem prob, Vec U);
  * zero outside the fluid), and the space averages over the fluid of the current
  * viscosity (of the last accepted step) and of the time-average viscosity. */
 PetscErrorCode FsiProblemCellAverages(FsiProblem prob, PetscReal *mu_bar, PetscReal *speed_bar, PetscReal *space_mu, PetscReal *space_mu_bar);
+/* The fraction of each fluid cell's area (its quadrature weights) where the running time
+ * averages at the quadrature points lie in D_mu = {mu_bar > mu_th}, D_v = {speed_bar < v_th}
+ * and in both ([ncells], every rank; zero outside the fluid): the zone's sub-cell rule. */
+PetscErrorCode FsiProblemCellFractions(FsiProblem prob, PetscReal mu_th, PetscReal v_th, PetscReal *frac_dmu, PetscReal *frac_dv, PetscReal *frac_both);
 /* The lagged viscosity at a point of cell `cell` whose nearest quadrature point is q, from
  * the previous state's shear rate there (the partitioned scheme's mu^n, or the modified
  * Carreau law with that point's mu_hat at the coefficients' time). */

@@ -1,7 +1,13 @@
 /* The solidification zone (paper Section 4.1) and the rupture solve on it (Section 4.2).
  *
- * Detection at t0, per fluid cell, from the cell means of the running time averages:
- *   D_mu = {mu_bar > mu_th},  D_v = {mean speed < v_th},  I = D_mu and D_v;
+ * Detection at t0, per fluid cell, from the running time averages mu_bar and mean speed, by
+ * one of two rules (-zone_rule, the table FsiZoneRules in zone.c):
+ *   mean:     a cell is in D_mu if its mean of mu_bar exceeds mu_th, in D_v if its mean of the
+ *             mean speed is below v_th, in I = D_mu and D_v if in both;
+ *   fraction: a cell is in D_mu, D_v or I if at least -zone_fraction of its area (quadrature
+ *             weights) has mu_bar > mu_th, speed < v_th, or both, at the quadrature points.
+ * Whatever the rule, the sets' measures at the quadrature points (sum of weights where the
+ * point values pass; they do not depend on the rule) are reported beside the cell unions';
  * the connected components of I (cells sharing an edge), of which those that touch the
  * interface (or a rigid wall) through an edge downstream of the plaque crest (x > crest_x)
  * are kept (every one touching the wall with keep_all; a component that touches no wall
@@ -32,7 +38,21 @@ typedef struct {
   PetscReal crest_x;  /* the plaque crest (m): components must touch the wall downstream of it */
   PetscBool keep_all; /* keep every component touching the wall, wherever */
   PetscReal E, nu;    /* clot Young's modulus (Pa) and Poisson ratio (-) */
+  PetscInt  rule;     /* index in the rule table: 0 mean, 1 fraction */
+  PetscReal fraction; /* the fraction rule's share of a cell's area (-) */
+  PetscReal corner_distance; /* sigma_max away from the corners of Gamma_1 and Gamma_2 (m) */
 } FsiZoneParams;
+
+/* What detection reads, per cell ([ncells], zero outside the fluid): the cell means of the
+ * time averages, and the fractions of the cell's area where the point values lie in D_mu,
+ * D_v and both (may be NULL with the mean rule: no point measures then). */
+typedef struct {
+  const PetscReal *mu_bar, *speed_bar;
+  const PetscReal *frac_dmu, *frac_dv, *frac_both;
+} FsiZoneCellData;
+
+/* The rule's name, for output */
+const char *FsiZoneRuleName(const FsiZoneParams *p);
 
 typedef struct {
   PetscReal area, centroid[FSI_DIM], bbox[2 * FSI_DIM]; /* xmin, xmax, ymin, ymax (m) */
@@ -41,21 +61,23 @@ typedef struct {
 } FsiZoneComponent;
 
 typedef struct {
-  PetscInt         *in_dmu, *in_dv, *in_zone; /* [ncells] 0/1 */
-  PetscInt          ncomponents;
+  PetscInt         *in_dmu, *in_dv, *in_both, *in_zone; /* [ncells] 0/1 */
+  PetscInt          ncomponents, nkept;
   FsiZoneComponent *components;
   PetscInt          ncells;
   PetscInt         *cells; /* R_s */
-  PetscReal         area, centroid[FSI_DIM];
-  PetscReal         area_dmu, area_dv, area_both;
+  PetscReal         area, centroid[FSI_DIM], bbox[2 * FSI_DIM]; /* R_s; bbox xmin, xmax, ymin, ymax (m) */
+  PetscReal         area_dmu, area_dv, area_both;                /* the cell unions (m^2) */
+  PetscBool         has_point_measures;
+  PetscReal         points_dmu, points_dv, points_both; /* the measures at quadrature points (m^2) */
   PetscInt          ngamma1, ngamma2;
   PetscInt         *gamma1; /* [ngamma1][3]: zone cell, its local edge, the blood cell across */
   PetscInt         *gamma2; /* [ngamma2][2]: zone cell, its local edge */
 } FsiZone;
 
 PetscErrorCode FsiZoneParamsSetFromOptions(MPI_Comm comm, FsiZoneParams *p);
-/* Detect the zone from cell means (every rank, same result). */
-PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const PetscReal *mu_bar, const PetscReal *speed_bar, const FsiZoneParams *p, FsiZone *zone);
+/* Detect the zone (every rank, same result). */
+PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const FsiZoneCellData *data, const FsiZoneParams *p, FsiZone *zone);
 PetscErrorCode FsiZoneDestroy(FsiZone *zone);
 
 /* ---- rupture ---- */
@@ -63,14 +85,19 @@ typedef struct _n_FsiRupture *FsiRupture;
 typedef struct {
   PetscReal u_mean_zone, u_mean_gamma1, u_mean_gamma2; /* space averages of |u| (m) */
   PetscReal force_gamma1[FSI_DIM], force_gamma1_norm;  /* (1/|Gamma_1|) int sigma_f n_c (Pa) */
-  PetscReal smax_mean_gamma1, smax_max_zone;           /* the clot's sigma_max (Pa) */
+  PetscReal smax_mean_gamma1, smax_max_zone;           /* the clot's sigma_max (Pa); the maximum is mesh-dependent (corner singularity) */
+  PetscReal smax_mean_zone, smax_l2_zone;              /* its mean and root mean square over R_s (Pa) */
+  PetscReal smax_max_away;                             /* its maximum at points of R_s at least corner_distance from every corner (Pa) */
   PetscReal len_gamma1, len_gamma2, area;              /* current configuration */
 } FsiRuptureResult;
 
 /* verification hooks: prescribed displacement on Gamma_2 (default: the wall's xi) and a body force */
 typedef PetscErrorCode (*FsiRuptureVectorFn)(void *ctx, const PetscReal x[FSI_DIM], PetscReal v[FSI_DIM]);
 
-PetscErrorCode FsiRuptureCreate(FsiProblem prob, const FsiZone *zone, PetscReal E, PetscReal nu, FsiRupture *r);
+/* The corners are the points where Gamma_1 meets Gamma_2 (traction meets imposed
+ * displacement: the clot's stress is singular there); corner_distance (m) sets smax_max_away. */
+PetscErrorCode FsiRuptureCreate(FsiProblem prob, const FsiZone *zone, PetscReal E, PetscReal nu, PetscReal corner_distance, FsiRupture *r);
+PetscErrorCode FsiRuptureCorners(FsiRupture r, PetscInt *n, const PetscReal **x); /* [n][FSI_DIM] reference coordinates */
 PetscErrorCode FsiRuptureSetVerification(FsiRupture r, FsiRuptureVectorFn dirichlet, FsiRuptureVectorFn body_force, void *ctx);
 /* Solve on the state u (full array, rank 0); u_old for the blood's stress (may be NULL). */
 PetscErrorCode FsiRuptureSolve(FsiRupture r, const PetscScalar *u, const PetscScalar *u_old, FsiRuptureResult *res);

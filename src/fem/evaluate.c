@@ -150,6 +150,37 @@ PetscErrorCode FsiProblemCellAverages(FsiProblem prob, PetscReal *mu_bar, PetscR
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiProblemCellFractions(FsiProblem prob, PetscReal mu_th, PetscReal v_th, PetscReal *frac_dmu, PetscReal *frac_dv, PetscReal *frac_both)
+{
+  const PetscInt nq   = prob->tab.q.n;
+  const FsiMesh  mesh = prob->mesh;
+
+  PetscFunctionBeginUser;
+  for (PetscInt c = 0; c < mesh->ncells; c++) {
+    PetscReal xe[FSI_P2_NB][FSI_DIM], area = 0;
+    frac_dmu[c] = frac_dv[c] = frac_both[c] = 0;
+    if (!OwnedFluidCell(prob, c)) continue;
+    FsiMeshCellCoordinates(mesh, c, xe);
+    for (PetscInt q = 0; q < nq; q++) {
+      FsiPointBasis   pb;
+      const PetscInt  i = c * nq + q;
+      PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+      const PetscBool in_mu = (PetscBool)(FsiHistoryMeanViscosity(prob->history, i) > mu_th), in_v = (PetscBool)(FsiHistoryMeanSpeed(prob->history, i) < v_th);
+      area += pb.wdet;
+      frac_dmu[c] += in_mu ? pb.wdet : 0;
+      frac_dv[c] += in_v ? pb.wdet : 0;
+      frac_both[c] += (in_mu && in_v) ? pb.wdet : 0;
+    }
+    frac_dmu[c] /= area;
+    frac_dv[c] /= area;
+    frac_both[c] /= area;
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, frac_dmu, mesh->ncells, MPIU_REAL, MPIU_SUM, prob->comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, frac_dv, mesh->ncells, MPIU_REAL, MPIU_SUM, prob->comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, frac_both, mesh->ncells, MPIU_REAL, MPIU_SUM, prob->comm));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiProblemCheckAdmissible(FsiProblem prob, Vec U, PetscBool *admissible, PetscReal where[FSI_DIM])
 {
   FsiCellSource src         = {0};

@@ -28,7 +28,60 @@ struct _n_FsiRupture {
   PetscInt           nsolves;
   FsiRuptureVectorFn dirichlet, body_force;
   void              *ctx;
+  PetscInt           ncorners;
+  PetscReal         *corners;         /* [ncorners][FSI_DIM] reference coordinates */
+  PetscReal          corner_distance; /* (m) */
 };
+
+/* The corners: vertices ending both a Gamma_1 edge and a Gamma_2 edge, where the traction
+ * condition meets the imposed displacement (the clot's stress is singular there). */
+static PetscErrorCode FindCorners(FsiRupture r)
+{
+  const FsiMesh  mesh = r->prob->mesh;
+  const FsiZone *zone = r->zone;
+  PetscInt      *side;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc1(r->nn, &side));
+  for (int g = 1; g <= 2; g++) {
+    const PetscInt  nf = g == 1 ? zone->ngamma1 : zone->ngamma2, stride = g == 1 ? 3 : 2;
+    const PetscInt *fc = g == 1 ? zone->gamma1 : zone->gamma2;
+    for (PetscInt k = 0; k < nf; k++) {
+      PetscInt en[FSI_EDGE_NB];
+      FsiEdgeNodes(fc[stride * k + 1], en);
+      for (PetscInt j = 0; j < FSI_EDGE_NB - 1; j++) side[r->local[mesh->cells[FSI_P2_NB * fc[stride * k] + en[j]]]] |= g; /* the edge's two vertices */
+    }
+  }
+  for (PetscInt i = 0; i < r->nn; i++) r->ncorners += side[i] == 3;
+  PetscCall(PetscMalloc1(FSI_DIM * r->ncorners + 1, &r->corners));
+  for (PetscInt i = 0, k = 0; i < r->nn; i++)
+    if (side[i] == 3) {
+      for (PetscInt d = 0; d < FSI_DIM; d++) r->corners[FSI_DIM * k + d] = mesh->x[FSI_DIM * r->node_of[i] + d];
+      k++;
+    }
+  PetscCall(PetscFree(side));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiRuptureCorners(FsiRupture r, PetscInt *n, const PetscReal **x)
+{
+  PetscFunctionBeginUser;
+  *n = r->ncorners;
+  *x = r->corners;
+  PetscFunctionReturn(0);
+}
+
+/* the distance (m) of a reference point from the nearest corner (PETSC_MAX_REAL: none) */
+static PetscReal CornerDistance(FsiRupture r, const PetscReal X[FSI_DIM])
+{
+  PetscReal dmin = PETSC_MAX_REAL;
+  for (PetscInt k = 0; k < r->ncorners; k++) {
+    PetscReal d2 = 0;
+    for (PetscInt i = 0; i < FSI_DIM; i++) d2 += PetscSqr(X[i] - r->corners[FSI_DIM * k + i]);
+    dmin = PetscMin(dmin, PetscSqrtReal(d2));
+  }
+  return dmin;
+}
 
 /* zone nodes and pressure dofs: the zone's cells' nodes, numbered in order of appearance */
 static PetscErrorCode NumberZone(FsiRupture r)
@@ -100,7 +153,7 @@ static PetscErrorCode CreateSolver(FsiRupture r)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiRuptureCreate(FsiProblem prob, const FsiZone *zone, PetscReal E, PetscReal nu, FsiRupture *rout)
+PetscErrorCode FsiRuptureCreate(FsiProblem prob, const FsiZone *zone, PetscReal E, PetscReal nu, PetscReal corner_distance, FsiRupture *rout)
 {
   FsiRupture r;
 
@@ -113,6 +166,8 @@ PetscErrorCode FsiRuptureCreate(FsiProblem prob, const FsiZone *zone, PetscReal 
   PetscCall(FsiSolidCheck(&r->clot));
   PetscCall(NumberZone(r));
   PetscCall(DirichletRows(r));
+  r->corner_distance = corner_distance;
+  PetscCall(FindCorners(r));
   PetscCall(CreateSolver(r));
   PetscCall(PetscCalloc1(FSI_DIM * r->nn, &r->u_sum));
   *rout = r;
@@ -272,23 +327,31 @@ static PetscErrorCode SolveWithWallDisplacement(FsiRupture r, const PetscScalar 
 }
 
 /* space averages of |u| and the clot's sigma_max over the zone (quadrature) and on Gamma_1,
- * Gamma_2 (line quadrature) */
+ * Gamma_2 (line quadrature); sigma_max's mean, root mean square and maximum away from the
+ * corners (the distance measured in the reference configuration: |xi| ~ 1e-9 m) */
 static void MeasureCells(FsiRupture r, const PetscScalar *u, const PetscScalar *sol, FsiRuptureResult *res)
 {
   const FsiTabulation *tab = &r->prob->tab;
   for (PetscInt k = 0; k < r->zone->ncells; k++) {
     PetscInt  c = r->zone->cells[k], dofs[ZONE_SLOTS];
-    PetscReal xe[FSI_P2_NB][FSI_DIM];
+    PetscReal xe[FSI_P2_NB][FSI_DIM], Xe[FSI_P2_NB][FSI_DIM];
     ZoneCellCoordinates(r, u, c, xe);
+    ZoneCellCoordinates(r, NULL, c, Xe);
     ZoneCellDofs(r, c, dofs);
     for (PetscInt q = 0; q < tab->q.n; q++) {
       FsiPointBasis pb;
-      PetscReal     uv[FSI_DIM], S[FSI_DIM][FSI_DIM];
+      PetscReal     uv[FSI_DIM], S[FSI_DIM][FSI_DIM], X[FSI_DIM] = {0};
       FsiBasisAtQuadrature(tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb);
       ClotPoint(r, sol, dofs, &pb, uv, S);
+      const PetscReal smax = T2MaxShear((const PetscReal(*)[FSI_DIM])S);
+      for (PetscInt a = 0; a < FSI_P2_NB; a++)
+        for (PetscInt i = 0; i < FSI_DIM; i++) X[i] += pb.N2[a] * Xe[a][i];
       res->area += pb.wdet;
       res->u_mean_zone += pb.wdet * PetscSqrtReal(uv[0] * uv[0] + uv[1] * uv[1]); /* 2D: |u| */
-      res->smax_max_zone = PetscMax(res->smax_max_zone, T2MaxShear((const PetscReal(*)[FSI_DIM])S));
+      res->smax_max_zone = PetscMax(res->smax_max_zone, smax);
+      res->smax_mean_zone += pb.wdet * smax;
+      res->smax_l2_zone += pb.wdet * smax * smax;
+      if (CornerDistance(r, X) >= r->corner_distance) res->smax_max_away = PetscMax(res->smax_max_away, smax);
     }
   }
 }
@@ -350,6 +413,8 @@ PetscErrorCode FsiRuptureSolve(FsiRupture r, const PetscScalar *u, const PetscSc
   MeasureFacets(r, u, sol, res);
   PetscCall(VecRestoreArrayRead(r->x, &sol));
   res->u_mean_zone /= res->area;
+  res->smax_mean_zone /= res->area;
+  res->smax_l2_zone = PetscSqrtReal(res->smax_l2_zone / res->area);
   if (res->len_gamma1 > 0) {
     res->u_mean_gamma1 /= res->len_gamma1;
     res->smax_mean_gamma1 /= res->len_gamma1;
@@ -456,6 +521,7 @@ PetscErrorCode FsiRuptureDestroy(FsiRupture *r)
   PetscCall(PetscFree((*r)->pdof));
   PetscCall(PetscFree((*r)->dir_rows));
   PetscCall(PetscFree((*r)->u_sum));
+  PetscCall(PetscFree((*r)->corners));
   PetscCall(MatDestroy(&(*r)->A));
   PetscCall(VecDestroy(&(*r)->x));
   PetscCall(VecDestroy(&(*r)->b));

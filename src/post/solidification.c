@@ -1,7 +1,7 @@
 /* The solidification zone and the rupture solve over a run.  See solidification.h. */
 #include <stenofsi/solidification.h>
 
-#define NPEAKS 6
+#define NPEAKS 9
 
 struct _n_FsiSolidification {
   FsiProblem     prob;
@@ -14,6 +14,7 @@ struct _n_FsiSolidification {
   PetscReal      detect_time;
   FsiZone        zone;
   PetscReal     *mu_bar_t0, *speed_bar_t0; /* the cell means the zone was detected from */
+  PetscReal     *frac_t0;                  /* [3][ncells]: the cells' shares in D_mu, D_v, both at t0 */
   PetscReal     *cell_field[3];            /* D_mu, D_v, R_s (rank 0) */
   FsiRupture     rupture;                  /* rank 0 */
   PetscBool      has_rupture;              /* every rank: the zone has a rupture solve */
@@ -35,7 +36,7 @@ PetscErrorCode FsiSolidificationCreate(FsiProblem prob, const FsiCase *c, FsiSol
   s->prob = prob;
   s->c    = c;
   PetscCallMPI(MPI_Comm_rank(prob->comm, &s->rank));
-  s->zp = (FsiZoneParams){.enabled = PETSC_TRUE, .t0 = 3.0, .mu_th = 0.04, .v_th = 0.001, .crest_x = 0.015, .keep_all = PETSC_FALSE, .E = 14.5e6, .nu = 0.492};
+  s->zp = (FsiZoneParams){.enabled = PETSC_TRUE, .t0 = 3.0, .mu_th = 0.04, .v_th = 0.001, .crest_x = 0.015, .keep_all = PETSC_FALSE, .E = 14.5e6, .nu = 0.492, .rule = 0, .fraction = 0.5, .corner_distance = 5e-5};
   PetscCall(FsiZoneParamsSetFromOptions(prob->comm, &s->zp));
   *out = s;
   PetscFunctionReturn(0);
@@ -45,8 +46,8 @@ PetscErrorCode FsiSolidificationCreate(FsiProblem prob, const FsiCase *c, FsiSol
 static PetscErrorCode RegisterTable(FsiSolidification s, FsiRegistry reg)
 {
   FsiRuptureResult *r        = &s->last;
-  const char       *names[]  = {"u_mean_zone", "u_mean_gamma1", "u_mean_gamma2", "force_gamma1_x", "force_gamma1_y", "force_gamma1", "smax_mean_gamma1", "smax_max_zone", "area", "len_gamma1", "len_gamma2"};
-  const PetscReal  *values[] = {&r->u_mean_zone, &r->u_mean_gamma1, &r->u_mean_gamma2, &r->force_gamma1[0], &r->force_gamma1[1], &r->force_gamma1_norm, &r->smax_mean_gamma1, &r->smax_max_zone, &r->area, &r->len_gamma1, &r->len_gamma2};
+  const char       *names[]  = {"u_mean_zone", "u_mean_gamma1", "u_mean_gamma2", "force_gamma1_x", "force_gamma1_y", "force_gamma1", "smax_mean_gamma1", "smax_max_zone", "area", "len_gamma1", "len_gamma2", "smax_mean_zone", "smax_l2_zone", "smax_max_away"};
+  const PetscReal  *values[] = {&r->u_mean_zone, &r->u_mean_gamma1, &r->u_mean_gamma2, &r->force_gamma1[0], &r->force_gamma1[1], &r->force_gamma1_norm, &r->smax_mean_gamma1, &r->smax_max_zone, &r->area, &r->len_gamma1, &r->len_gamma2, &r->smax_mean_zone, &r->smax_l2_zone, &r->smax_max_away};
 
   PetscFunctionBeginUser;
   PetscCall(FsiRegistryAddTable(reg, "rupture", &s->table));
@@ -105,31 +106,35 @@ static PetscErrorCode ZoneOutputsRank0(FsiSolidification s)
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "stenofsi: the zone does not touch the wall (no Gamma_2): no rupture solve\n"));
     PetscFunctionReturn(0);
   }
-  PetscCall(FsiRuptureCreate(s->prob, z, s->zp.E, s->zp.nu, &s->rupture));
+  PetscCall(FsiRuptureCreate(s->prob, z, s->zp.E, s->zp.nu, s->zp.corner_distance, &s->rupture));
   PetscCall(PetscCalloc3(FSI_DIM * mesh->nnodes, &s->node_u, FSI_DIM * mesh->nnodes, &s->node_u_mean, mesh->nnodes, &s->node_smax));
   PetscFunctionReturn(0);
 }
 
-/* Detect the zone from the cell means (kept: a restart detects it again from the same). */
+/* Detect the zone from the cell means and the cells' shares at the points (kept: a restart
+ * detects it again from the same). */
 static PetscErrorCode Detect(FsiSolidification s, PetscReal t, const PetscReal *mu_bar, const PetscReal *speed_bar)
 {
-  FsiZone       *z  = &s->zone;
-  const PetscInt nc = s->prob->mesh->ncells;
-  PetscInt       has;
+  FsiZone        *z  = &s->zone;
+  const PetscInt  nc = s->prob->mesh->ncells;
+  PetscInt        has;
+  FsiZoneCellData data;
 
   PetscFunctionBeginUser;
   if (!s->mu_bar_t0) {
-    PetscCall(PetscMalloc2(nc, &s->mu_bar_t0, nc, &s->speed_bar_t0));
+    PetscCall(PetscMalloc3(nc, &s->mu_bar_t0, nc, &s->speed_bar_t0, 3 * nc, &s->frac_t0));
     PetscCall(PetscArraycpy(s->mu_bar_t0, mu_bar, nc));
     PetscCall(PetscArraycpy(s->speed_bar_t0, speed_bar, nc));
+    PetscCall(FsiProblemCellFractions(s->prob, s->zp.mu_th, s->zp.v_th, s->frac_t0, s->frac_t0 + nc, s->frac_t0 + 2 * nc));
   }
-  PetscCall(FsiZoneDetect(s->prob->mesh, s->prob->layout->roles, s->mu_bar_t0, s->speed_bar_t0, &s->zp, z));
+  data = (FsiZoneCellData){.mu_bar = s->mu_bar_t0, .speed_bar = s->speed_bar_t0, .frac_dmu = s->frac_t0, .frac_dv = s->frac_t0 + nc, .frac_both = s->frac_t0 + 2 * nc};
+  PetscCall(FsiZoneDetect(s->prob->mesh, s->prob->layout->roles, &data, &s->zp, z));
   s->detected    = PETSC_TRUE;
   s->detect_time = t;
   /* 2D: the centroid printed as (x, y) */
   PetscCall(PetscPrintf(
-    s->prob->comm, "zone at t0 = %g s (mu_th %g Pa s, v_th %g m/s): |D_mu| %.3e m^2, |D_v| %.3e m^2, |D_mu and D_v| %.3e m^2 in %d components; R_s %d cells, area %.3e m^2, centroid (%.5f, %.5f) m, |Gamma_1| %d and |Gamma_2| %d edges\n", (double)t,
-    (double)s->zp.mu_th, (double)s->zp.v_th, (double)z->area_dmu, (double)z->area_dv, (double)z->area_both, (int)z->ncomponents, (int)z->ncells, (double)z->area, (double)z->centroid[0], (double)z->centroid[1], (int)z->ngamma1, (int)z->ngamma2));
+    s->prob->comm, "zone at t0 = %g s (rule %s, mu_th %g Pa s, v_th %g m/s): |D_mu| %.3e m^2, |D_v| %.3e m^2, |D_mu and D_v| %.3e m^2 in %d components; R_s %d cells, area %.3e m^2, centroid (%.5f, %.5f) m, |Gamma_1| %d and |Gamma_2| %d edges\n", (double)t,
+    FsiZoneRuleName(&s->zp), (double)s->zp.mu_th, (double)s->zp.v_th, (double)z->area_dmu, (double)z->area_dv, (double)z->area_both, (int)z->ncomponents, (int)z->ncells, (double)z->area, (double)z->centroid[0], (double)z->centroid[1], (int)z->ngamma1, (int)z->ngamma2));
   FsiRank0Call(s->prob->comm, ZoneOutputsRank0(s));
   /* every rank knows whether there is a rupture solve (its solver lives on rank 0) */
   has = s->rupture ? 1 : 0;
@@ -159,6 +164,9 @@ static PetscErrorCode RuptureRank0(FsiSolidification s, PetscInt step, PetscReal
   Peak(r->force_gamma1_norm, &pk->force_gamma1_norm, t, &s->peak_time[3]);
   Peak(r->smax_mean_gamma1, &pk->smax_mean_gamma1, t, &s->peak_time[4]);
   Peak(r->smax_max_zone, &pk->smax_max_zone, t, &s->peak_time[5]);
+  Peak(r->smax_mean_zone, &pk->smax_mean_zone, t, &s->peak_time[6]);
+  Peak(r->smax_l2_zone, &pk->smax_l2_zone, t, &s->peak_time[7]);
+  Peak(r->smax_max_away, &pk->smax_max_away, t, &s->peak_time[8]);
   (void)step;
   PetscFunctionReturn(0);
 }
@@ -220,11 +228,27 @@ static PetscErrorCode ZoneComponents(const FsiZone *z, FsiJson *j)
   PetscFunctionReturn(0);
 }
 
+/* the corners where Gamma_1 meets Gamma_2 (reference coordinates, rank 0's rupture solver) */
+static PetscErrorCode CornersJson(FsiSolidification s, FsiJson *j)
+{
+  PetscInt         n = 0;
+  const PetscReal *x = NULL;
+
+  PetscFunctionBeginUser;
+  if (s->rupture) PetscCall(FsiRuptureCorners(s->rupture, &n, &x));
+  PetscCall(FsiJsonBeginArray(j, "corners"));
+  for (PetscInt k = 0; k < n; k++) PetscCall(JsonPoint(j, NULL, x + FSI_DIM * k, FSI_DIM));
+  PetscCall(FsiJsonEndArray(j));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode RuptureSection(FsiSolidification s, FsiJson *j)
 {
   const FsiRuptureResult *pk             = &s->peak;
-  const char             *names[NPEAKS]  = {"u_mean_zone", "u_mean_gamma1", "u_mean_gamma2", "force_gamma1", "smax_mean_gamma1", "smax_max_zone"};
-  const PetscReal         values[NPEAKS] = {pk->u_mean_zone, pk->u_mean_gamma1, pk->u_mean_gamma2, pk->force_gamma1_norm, pk->smax_mean_gamma1, pk->smax_max_zone};
+  const char             *names[NPEAKS]  = {"u_mean_zone", "u_mean_gamma1", "u_mean_gamma2", "force_gamma1", "smax_mean_gamma1", "smax_max_zone", "smax_mean_zone", "smax_l2_zone", "smax_max_away"};
+  const PetscReal         values[NPEAKS] = {pk->u_mean_zone, pk->u_mean_gamma1, pk->u_mean_gamma2, pk->force_gamma1_norm, pk->smax_mean_gamma1, pk->smax_max_zone, pk->smax_mean_zone, pk->smax_l2_zone, pk->smax_max_away};
+  /* 5: the pointwise maximum sits at a corner where the stress is singular: it grows as the mesh is refined */
+  const PetscBool         mesh_dependent[NPEAKS] = {PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE};
 
   PetscFunctionBeginUser;
   PetscCall(FsiJsonBeginObject(j, "rupture"));
@@ -232,10 +256,13 @@ static PetscErrorCode RuptureSection(FsiSolidification s, FsiJson *j)
   if (s->solves) {
     PetscCall(FsiJsonReal(j, "E", s->zp.E));
     PetscCall(FsiJsonReal(j, "nu", s->zp.nu));
+    PetscCall(FsiJsonReal(j, "corner_distance", s->zp.corner_distance));
+    PetscCall(CornersJson(s, j));
     for (int k = 0; k < NPEAKS; k++) {
       PetscCall(FsiJsonBeginObject(j, names[k]));
       PetscCall(FsiJsonReal(j, "peak", values[k]));
       PetscCall(FsiJsonReal(j, "time", s->peak_time[k]));
+      if (mesh_dependent[k]) PetscCall(FsiJsonBool(j, "mesh_dependent", PETSC_TRUE));
       PetscCall(FsiJsonEndObject(j));
     }
   }
@@ -258,8 +285,17 @@ static PetscErrorCode ZoneSection(void *ctx, FsiJson *j)
   PetscCall(FsiJsonReal(j, "area_D_mu", z->area_dmu));
   PetscCall(FsiJsonReal(j, "area_D_v", z->area_dv));
   PetscCall(FsiJsonReal(j, "area_D_mu_and_D_v", z->area_both));
+  PetscCall(FsiJsonString(j, "rule", FsiZoneRuleName(&s->zp)));
+  if (s->zp.rule == 1) PetscCall(FsiJsonReal(j, "fraction", s->zp.fraction));
+  if (z->has_point_measures) {
+    PetscCall(FsiJsonReal(j, "points_D_mu", z->points_dmu));
+    PetscCall(FsiJsonReal(j, "points_D_v", z->points_dv));
+    PetscCall(FsiJsonReal(j, "points_D_mu_and_D_v", z->points_both));
+  }
   PetscCall(FsiJsonReal(j, "area", z->area));
   PetscCall(JsonPoint(j, "centroid", z->centroid, FSI_DIM));
+  PetscCall(JsonPoint(j, "bbox", z->bbox, 2 * FSI_DIM));
+  PetscCall(FsiJsonInt(j, "components_kept", z->nkept));
   PetscCall(FsiJsonInt(j, "cells", z->ncells));
   PetscCall(FsiJsonInt(j, "gamma1_edges", z->ngamma1));
   PetscCall(FsiJsonInt(j, "gamma2_edges", z->ngamma2));
@@ -304,9 +340,10 @@ PetscErrorCode FsiSolidificationCheckpoint(FsiSolidification s, FsiCheckpoint *c
   PetscCall(FsiCheckpointReals(ck, "zone_time", 1, &detect_time));
   s->solves = state[1];
   if (!state[0]) PetscFunctionReturn(0);
-  if (!ck->writing) PetscCall(PetscMalloc2(nc, &s->mu_bar_t0, nc, &s->speed_bar_t0));
+  if (!ck->writing) PetscCall(PetscMalloc3(nc, &s->mu_bar_t0, nc, &s->speed_bar_t0, 3 * nc, &s->frac_t0));
   PetscCall(FsiCheckpointReals(ck, "zone_mu_bar_t0", nc, s->mu_bar_t0));
   PetscCall(FsiCheckpointReals(ck, "zone_speed_bar_t0", nc, s->speed_bar_t0));
+  PetscCall(FsiCheckpointReals(ck, "zone_fractions_t0", 3 * nc, s->frac_t0));
   /* reading: the zone again from the same means (deterministic), and its rupture solver */
   if (!ck->writing) PetscCall(Detect(s, detect_time, s->mu_bar_t0, s->speed_bar_t0));
   has_rupture = s->has_rupture ? 1 : 0;
@@ -326,7 +363,7 @@ PetscErrorCode FsiSolidificationDestroy(FsiSolidification *s)
   if (z->detected) PetscCall(FsiZoneDestroy(&z->zone));
   for (int k = 0; k < 3; k++) PetscCall(PetscFree(z->cell_field[k]));
   PetscCall(PetscFree3(z->node_u, z->node_u_mean, z->node_smax));
-  PetscCall(PetscFree2(z->mu_bar_t0, z->speed_bar_t0));
+  PetscCall(PetscFree3(z->mu_bar_t0, z->speed_bar_t0, z->frac_t0));
   PetscCall(PetscFree(*s));
   PetscFunctionReturn(0);
 }

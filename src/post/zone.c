@@ -5,7 +5,7 @@
 #include <stenofsi/element.h>
 
 #define P(field) offsetof(FsiZoneParams, field)
-static const FsiParamList ZoneParams = {8,
+static const FsiParamList ZoneParams = {10,
                                         {{"-zone", "detect the solidification zone at -zone_t0 and solve the rupture problem on it afterwards", P(enabled), FSI_PARAM_BOOL},
                                          {"-zone_t0", "detection time t0 [s]", P(t0), FSI_PARAM_REAL},
                                          {"-zone_mu_th", "viscosity threshold mu_th of D_mu = {mean viscosity > mu_th} [Pa s]", P(mu_th), FSI_PARAM_REAL},
@@ -13,15 +13,53 @@ static const FsiParamList ZoneParams = {8,
                                          {"-zone_crest_x", "position of the plaque crest: kept components touch the wall at x > crest_x [m]", P(crest_x), FSI_PARAM_REAL},
                                          {"-zone_keep_all", "keep every component of D_mu and D_v that touches the wall, not only those downstream of the crest", P(keep_all), FSI_PARAM_BOOL},
                                          {"-rupture_E", "Young's modulus of the solidified blood [Pa]", P(E), FSI_PARAM_REAL},
-                                         {"-rupture_nu", "Poisson ratio of the solidified blood [-]", P(nu), FSI_PARAM_REAL}}};
+                                         {"-rupture_nu", "Poisson ratio of the solidified blood [-]", P(nu), FSI_PARAM_REAL},
+                                         {"-zone_fraction", "the fraction rule's share of a cell's area that must lie in a set for the cell to belong to it [-]", P(fraction), FSI_PARAM_REAL},
+                                         {"-rupture_corner_distance", "sigma_max away from the corners: its maximum over the points of R_s at least this far from where Gamma_1 meets Gamma_2 [m]", P(corner_distance), FSI_PARAM_REAL}}};
 #undef P
+
+/* A detection rule: whether cell c belongs to D_mu, D_v and I = "both" (in[0..2]). */
+typedef struct {
+  const char *name;
+  PetscBool   needs_fractions;
+  void (*member)(const FsiZoneCellData *d, PetscInt c, const FsiZoneParams *p, PetscBool in[3]);
+} FsiZoneRule;
+
+/* the paper's: the cell means of the time averages against the thresholds */
+static void MemberMean(const FsiZoneCellData *d, PetscInt c, const FsiZoneParams *p, PetscBool in[3])
+{
+  in[0] = (PetscBool)(d->mu_bar[c] > p->mu_th);
+  in[1] = (PetscBool)(d->speed_bar[c] < p->v_th);
+  in[2] = (PetscBool)(in[0] && in[1]);
+}
+
+/* sub-cell: the share of the cell's area where the point values pass */
+static void MemberFraction(const FsiZoneCellData *d, PetscInt c, const FsiZoneParams *p, PetscBool in[3])
+{
+  in[0] = (PetscBool)(d->frac_dmu[c] >= p->fraction);
+  in[1] = (PetscBool)(d->frac_dv[c] >= p->fraction);
+  in[2] = (PetscBool)(d->frac_both[c] >= p->fraction);
+}
+
+static const FsiZoneRule FsiZoneRules[] = {
+  {"mean",     PETSC_FALSE, MemberMean    },
+  {"fraction", PETSC_TRUE,  MemberFraction},
+};
+
+const char *FsiZoneRuleName(const FsiZoneParams *p)
+{
+  return FsiZoneRules[p->rule].name;
+}
 
 PetscErrorCode FsiZoneParamsSetFromOptions(MPI_Comm comm, FsiZoneParams *p)
 {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "Solidification zone and rupture", NULL);
   PetscCall(FsiParamsRead(PetscOptionsObject, &ZoneParams, p));
+  PetscCall(FsiParamsChoose(PetscOptionsObject, "-zone_rule", "detection rule: mean (a cell's means of the time averages against the thresholds, the paper's) or fraction (at least -zone_fraction of its area passes at the quadrature points)", FsiZoneRules, sizeof FsiZoneRules[0], (PetscInt)PETSC_STATIC_ARRAY_LENGTH(FsiZoneRules), &p->rule));
   PetscOptionsEnd();
+  PetscCheck(p->fraction > 0 && p->fraction <= 1, comm, PETSC_ERR_USER_INPUT, "-zone_fraction must lie in (0, 1] (got %g)", (double)p->fraction);
+  PetscCheck(p->corner_distance >= 0, comm, PETSC_ERR_USER_INPUT, "-rupture_corner_distance must be non-negative (got %g m)", (double)p->corner_distance);
   PetscCheck(p->t0 >= 0 && p->mu_th > 0 && p->v_th > 0, comm, PETSC_ERR_USER_INPUT, "-zone_t0 must be non-negative and -zone_mu_th, -zone_v_th positive");
   PetscCheck(p->E > 0, comm, PETSC_ERR_USER_INPUT, "-rupture_E must be positive (got %g Pa)", (double)p->E);
   PetscCheck(p->nu > -1 && p->nu < 0.5 && p->nu != 0, comm, PETSC_ERR_USER_INPUT, "-rupture_nu must lie in (-1, 0.5) and not be 0, where the clot's mixed form has lambda = 0 (got %g)", (double)p->nu);
@@ -38,21 +76,29 @@ static PetscReal CellArea(FsiMesh mesh, PetscInt c, PetscReal centroid[FSI_DIM])
   return 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]));
 }
 
-/* D_mu, D_v and their areas (fluid cells) */
-static void MarkSets(FsiMesh mesh, const PetscReal *mu_bar, const PetscReal *speed_bar, const FsiZoneParams *p, FsiZone *z)
+/* D_mu, D_v, I by the rule, the cell unions' areas and the measures at the points (fluid cells) */
+static void MarkSets(FsiMesh mesh, const FsiZoneCellData *d, const FsiZoneParams *p, FsiZone *z)
 {
+  z->has_point_measures = (PetscBool)(d->frac_dmu && d->frac_dv && d->frac_both);
   for (PetscInt c = 0; c < mesh->ncells; c++) {
     if (mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_FLUID) continue;
     const PetscReal area = CellArea(mesh, c, NULL);
-    z->in_dmu[c]         = mu_bar[c] > p->mu_th;
-    z->in_dv[c]          = speed_bar[c] < p->v_th;
-    z->area_dmu += z->in_dmu[c] ? area : 0;
-    z->area_dv += z->in_dv[c] ? area : 0;
-    z->area_both += (z->in_dmu[c] && z->in_dv[c]) ? area : 0;
+    PetscBool       in[3];
+    FsiZoneRules[p->rule].member(d, c, p, in);
+    z->in_dmu[c]  = in[0];
+    z->in_dv[c]   = in[1];
+    z->in_both[c] = in[2];
+    z->area_dmu += in[0] ? area : 0;
+    z->area_dv += in[1] ? area : 0;
+    z->area_both += in[2] ? area : 0;
+    if (!z->has_point_measures) continue;
+    z->points_dmu += d->frac_dmu[c] * area;
+    z->points_dv += d->frac_dv[c] * area;
+    z->points_both += d->frac_both[c] * area;
   }
 }
 
-/* connected components of D_mu and D_v through shared edges: comp[c], or -1 */
+/* connected components of I through shared edges: comp[c], or -1 */
 static PetscErrorCode Components(FsiMesh mesh, const FsiZone *z, PetscInt *comp, PetscInt *ncomp)
 {
   PetscInt *stack;
@@ -62,7 +108,7 @@ static PetscErrorCode Components(FsiMesh mesh, const FsiZone *z, PetscInt *comp,
   *ncomp = 0;
   for (PetscInt c = 0; c < mesh->ncells; c++) comp[c] = -1;
   for (PetscInt c = 0; c < mesh->ncells; c++) {
-    if (!(z->in_dmu[c] && z->in_dv[c]) || comp[c] >= 0) continue;
+    if (!z->in_both[c] || comp[c] >= 0) continue;
     PetscInt top = 0;
     stack[top++] = c;
     comp[c]      = *ncomp;
@@ -70,7 +116,7 @@ static PetscErrorCode Components(FsiMesh mesh, const FsiZone *z, PetscInt *comp,
       PetscInt e = stack[--top];
       for (PetscInt k = 0; k < FSI_EDGES_PER_CELL; k++) {
         PetscInt nb = mesh->cell_neighbors[FSI_EDGES_PER_CELL * e + k];
-        if (nb >= 0 && comp[nb] < 0 && z->in_dmu[nb] && z->in_dv[nb]) {
+        if (nb >= 0 && comp[nb] < 0 && z->in_both[nb]) {
           comp[nb]     = *ncomp;
           stack[top++] = nb;
         }
@@ -135,6 +181,19 @@ static PetscErrorCode ZoneCells(FsiMesh mesh, const PetscInt *roles, const Petsc
   PetscInt       n  = 0;
 
   PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    z->bbox[2 * i]     = z->ncomponents ? PETSC_MAX_REAL : 0;
+    z->bbox[2 * i + 1] = z->ncomponents ? -PETSC_MAX_REAL : 0;
+  }
+  for (PetscInt k = 0; k < z->ncomponents; k++) {
+    if (!z->components[k].kept) continue;
+    z->nkept++;
+    for (PetscInt i = 0; i < FSI_DIM; i++) {
+      z->bbox[2 * i]     = PetscMin(z->bbox[2 * i], z->components[k].bbox[2 * i]);
+      z->bbox[2 * i + 1] = PetscMax(z->bbox[2 * i + 1], z->components[k].bbox[2 * i + 1]);
+    }
+  }
+  if (!z->nkept) PetscCall(PetscArrayzero(z->bbox, 2 * FSI_DIM));
   for (PetscInt c = 0; c < nc; c++)
     if (comp[c] >= 0 && z->components[comp[c]].kept) {
       PetscReal cen[FSI_DIM], area = CellArea(mesh, c, cen);
@@ -168,16 +227,18 @@ static PetscErrorCode ZoneCells(FsiMesh mesh, const PetscInt *roles, const Petsc
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const PetscReal *mu_bar, const PetscReal *speed_bar, const FsiZoneParams *p, FsiZone *z)
+PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const FsiZoneCellData *data, const FsiZoneParams *p, FsiZone *z)
 {
   const PetscInt nc = mesh->ncells;
   PetscInt      *comp;
 
   PetscFunctionBeginUser;
+  PetscCheck(p->rule >= 0 && p->rule < (PetscInt)PETSC_STATIC_ARRAY_LENGTH(FsiZoneRules), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "no zone rule %" PetscInt_FMT, p->rule);
+  PetscCheck(!FsiZoneRules[p->rule].needs_fractions || (data->frac_dmu && data->frac_dv && data->frac_both), PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "the zone rule %s needs the cells' fractions", FsiZoneRules[p->rule].name);
   PetscCall(PetscMemzero(z, sizeof *z));
-  PetscCall(PetscCalloc3(nc, &z->in_dmu, nc, &z->in_dv, nc, &z->in_zone));
+  PetscCall(PetscCalloc4(nc, &z->in_dmu, nc, &z->in_dv, nc, &z->in_both, nc, &z->in_zone));
   PetscCall(PetscMalloc1(nc, &comp));
-  MarkSets(mesh, mu_bar, speed_bar, p, z);
+  MarkSets(mesh, data, p, z);
   PetscCall(Components(mesh, z, comp, &z->ncomponents));
   PetscCall(DescribeComponents(mesh, roles, comp, p, z));
   PetscCall(ZoneCells(mesh, roles, comp, z));
@@ -188,7 +249,7 @@ PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const PetscRea
 PetscErrorCode FsiZoneDestroy(FsiZone *z)
 {
   PetscFunctionBeginUser;
-  PetscCall(PetscFree3(z->in_dmu, z->in_dv, z->in_zone));
+  PetscCall(PetscFree4(z->in_dmu, z->in_dv, z->in_both, z->in_zone));
   PetscCall(PetscFree(z->components));
   PetscCall(PetscFree(z->cells));
   PetscCall(PetscFree(z->gamma1));
