@@ -61,8 +61,9 @@ def column_scale(rows, col):
 
 def compare_series(a, b):
     """The worst relative difference of two series (lists of dict rows), and a note."""
-    if len(a) != len(b) or (a and list(a[0].keys()) != list(b[0].keys())):
-        return float('inf'), 'rows %d vs %d, columns differ: %s' % (len(a), len(b), a and b and list(a[0].keys()) != list(b[0].keys()))
+    # the stored columns must lead the new ones in their order: columns are added, never renamed
+    if len(a) != len(b) or (a and list(b[0].keys())[:len(a[0])] != list(a[0].keys())):
+        return float('inf'), 'rows %d vs %d, stored columns not the leading ones: %s' % (len(a), len(b), a and b and list(b[0].keys())[:len(a[0])] != list(a[0].keys()))
     worst, where = 0.0, ''
     for col in (a[0].keys() if a else []):
         if col in CLOCKS:
@@ -142,5 +143,14 @@ for name, args in RUNS:
         check('%s: %s within %g of the stored run' % (name, f, RTOL), ws <= RTOL, '%.2e at %s' % (ws, at))
     wj, at = compare_summary(ref_summary, new_summary)
     check('%s: summary.json within %g of the stored run' % (name, RTOL), wj <= RTOL, '%.2e at %s' % (wj, at))
+    if name == 'paper_zone_t0.2':
+        # not a stored value: the geometry's.  The zone lies on the plaque's downstream foot
+        # (meshes/stenosis2d.geo: x = xc + lsd = 0.016 m, y = 0), a corner of the wall that the
+        # rupture solve must list among the clot's singular points, and the pointwise largest
+        # sigma_max, which sits on a corner, is marked mesh-dependent.
+        rup = new_summary.get('rupture', {})
+        foot = [c for c in rup.get('corners', []) if abs(c[0] - 0.016) < 1e-9 and abs(c[1]) < 1e-9]
+        check('%s: the plaque foot (0.016, 0) m is a corner of the zone' % name, len(foot) == 1, 'corners %s' % rup.get('corners'))
+        check('%s: the largest sigma_max is marked mesh-dependent' % name, rup.get('smax_max_zone', {}).get('mesh_dependent') is True)
     shutil.rmtree(out, ignore_errors=True)
 finish()

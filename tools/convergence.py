@@ -13,7 +13,7 @@ before t0; a second branch restarts from that checkpoint with -zone_rule fractio
 rules are compared on the same flow.
 
   tools/convergence.py --out DIR [--jobs 2] [--only uniform,local,dt] [--t-final 4]
-                       [--report-only]
+                       [--peer LABEL=FREEFEM_OUT_DIR ...] [--report-only]
 
 Writes DIR/convergence.md (the tables), DIR/convergence.json (every figure) and
 DIR/png/<quantity>.png (each quantity against h, and against dt).  Finished runs are reused
@@ -208,6 +208,47 @@ def plot(out, results):
         plt.close(fig)
 
 
+def peer_figures(d):
+    """The FreeFem++ peer's zone and rupture figures (its zone_t0.txt, mesh_info.txt and
+    rupture.csv), in this tool's keys where the quantity is the same."""
+    def keyvals(path):
+        out = {}
+        if os.path.exists(path):
+            for line in open(path):
+                parts = line.split()
+                if len(parts) == 2:
+                    try:
+                        out[parts[0]] = float(parts[1])
+                    except ValueError:
+                        out[parts[0]] = parts[1]
+        return out
+    z, m = keyvals(os.path.join(d, 'zone_t0.txt')), keyvals(os.path.join(d, 'mesh_info.txt'))
+    if not z:
+        return None
+    f = {'hmesh': m.get('hmesh'), 'hp': m.get('hp'), 'cells_mesh': int(m.get('triangles_total', 0)), 'dofs': int(m.get('dof_fluid_P2P2P1', 0) + m.get('dof_solid_P2P2P1', 0) + m.get('dof_extension_P2', 0)),
+         'area': z.get('Rs_area'), 'cells': int(z.get('Rs_triangles', 0)), 'x_min': z.get('Rs_xmin'), 'x_max': z.get('Rs_xmax'), 'y_max': z.get('Rs_ymax'),
+         'area_dmu': z.get('area_Dmu'), 'area_dv': z.get('area_Dv'), 'area_both': z.get('area_Dmu_and_Dv')}
+    path = os.path.join(d, 'rupture.csv')
+    if os.path.exists(path):
+        rows = list(csv.DictReader(open(path)))
+        for ours, theirs in (('u_mean_zone', 'uavg_Rs'), ('u_mean_gamma1', 'uavg_G1'), ('u_mean_gamma2', 'uavg_G2'), ('force_gamma1', 'Fmag_G1'), ('smax_mean_gamma1', 'smax_avg_G1'), ('smax_max_zone', 'smax_max_Rs')):
+            pk = max(rows, key=lambda row: float(row[theirs]))
+            f[ours], f[ours + '_t'] = float(pk[theirs]), float(pk['t'])
+        pk = max(rows, key=lambda row: float(row['Fmag_G1']))
+        f['force_peak_vector'] = [float(pk['Fx_G1']), float(pk['Fy_G1'])]
+    return f
+
+
+def peer_table(peers):
+    keys = [('area', 'm^2'), ('cells', '-'), ('x_min', 'm'), ('x_max', 'm'), ('y_max', 'm'), ('area_dmu', 'm^2'), ('area_dv', 'm^2'), ('u_mean_zone', 'm'), ('u_mean_gamma1', 'm'),
+            ('u_mean_gamma2', 'm'), ('force_gamma1', 'Pa'), ('smax_mean_gamma1', 'Pa'), ('smax_max_zone', 'Pa')]
+    lines = ['### FreeFem++ peer (its rules: triangle centroids, vertex-connected components, P1 stress on Gamma_1)', '',
+             '| run | triangles | unknowns | ' + ' | '.join('%s (%s)' % k for k in keys) + ' |', '|---' * (3 + len(keys)) + '|']
+    for label, f in peers:
+        lines.append('| %s | %s | %s | ' % (label, fmt(f['cells_mesh']), fmt(f['dofs'])) + ' | '.join(fmt(f.get(k)) for k, _ in keys) + ' |')
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--out', required=True)
@@ -215,6 +256,7 @@ def main():
     ap.add_argument('--only', default='uniform,local,dt')
     ap.add_argument('--t-final', type=float, default=4.0)
     ap.add_argument('--report-only', action='store_true')
+    ap.add_argument('--peer', action='append', default=[], metavar='LABEL=DIR', help='a FreeFem++ peer output directory (../shared/peers/freefem/run.sh DIR -hmesh H -T 4) to tabulate beside')
     a = ap.parse_args()
     names = [n for n in a.only.split(',') if n]
     for n in names:
@@ -263,6 +305,18 @@ def main():
             exps = power_fit([h for h, _ in rows], [f.get('smax_max_zone') for _, f in rows])
             if n != 'dt' and exps is not None:
                 md += ['Largest sigma_max in R_s ~ h^%.2f over this series (a corner singularity r^-a shows as h^-a).' % exps, '']
+    peers = []
+    for spec in a.peer:
+        label, _, d = spec.partition('=')
+        f = peer_figures(d)
+        if f is None:
+            print('convergence.py: no peer results in %s' % d, file=sys.stderr)
+        else:
+            peers.append((label, f))
+    if peers:
+        md += peer_table(peers) + ['']
+        results['peer'] = peers
+        json.dump(results, open(os.path.join(a.out, 'convergence.json'), 'w'), indent=1)
     open(os.path.join(a.out, 'convergence.md'), 'w').write('\n'.join(md) + '\n')
     plot(a.out, results)
     print('\n'.join(md))

@@ -88,6 +88,7 @@ typedef struct {
   PetscReal smax_mean_gamma1, smax_max_zone;           /* the clot's sigma_max (Pa); the maximum is mesh-dependent (corner singularity) */
   PetscReal smax_mean_zone, smax_l2_zone;              /* its mean and root mean square over R_s (Pa) */
   PetscReal smax_max_away;                             /* its maximum at points of R_s at least corner_distance from every corner (Pa) */
+  PetscReal smax_max_at[FSI_DIM];                      /* where smax_max_zone is (reference coordinates, m) */
   PetscReal len_gamma1, len_gamma2, area;              /* current configuration */
 } FsiRuptureResult;
 
@@ -95,7 +96,9 @@ typedef struct {
 typedef PetscErrorCode (*FsiRuptureVectorFn)(void *ctx, const PetscReal x[FSI_DIM], PetscReal v[FSI_DIM]);
 
 /* The corners are the points where Gamma_1 meets Gamma_2 (traction meets imposed
- * displacement: the clot's stress is singular there); corner_distance (m) sets smax_max_away. */
+ * displacement) and the kinks of Gamma_2 (turning by more than 30 degrees: a corner of the
+ * wall, whose displacement imposed there has a singular gradient): the clot's stress is
+ * singular at both; corner_distance (m) sets smax_max_away. */
 PetscErrorCode FsiRuptureCreate(FsiProblem prob, const FsiZone *zone, PetscReal E, PetscReal nu, PetscReal corner_distance, FsiRupture *r);
 PetscErrorCode FsiRuptureCorners(FsiRupture r, PetscInt *n, const PetscReal **x); /* [n][FSI_DIM] reference coordinates */
 PetscErrorCode FsiRuptureSetVerification(FsiRupture r, FsiRuptureVectorFn dirichlet, FsiRuptureVectorFn body_force, void *ctx);

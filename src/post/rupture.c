@@ -33,33 +33,56 @@ struct _n_FsiRupture {
   PetscReal          corner_distance; /* (m) */
 };
 
-/* The corners: vertices ending both a Gamma_1 edge and a Gamma_2 edge, where the traction
- * condition meets the imposed displacement (the clot's stress is singular there). */
+/* A Gamma_2 vertex is a kink when its two Gamma_2 edges turn by more than this (rad): the
+ * wall's boundary has a corner there (the plaque's foot), the wall's displacement imposed on
+ * the clot has a singular gradient, and so has the clot's stress. */
+#define KINK_ANGLE (PETSC_PI / 6)
+
+/* The corners, where the clot's stress is singular: vertices ending both a Gamma_1 edge and a
+ * Gamma_2 edge (the traction condition meets the imposed displacement), and kinks of Gamma_2. */
 static PetscErrorCode FindCorners(FsiRupture r)
 {
   const FsiMesh  mesh = r->prob->mesh;
   const FsiZone *zone = r->zone;
-  PetscInt      *side;
+  PetscInt      *side, *nedges;
+  PetscReal     *dir; /* [nn][2][FSI_DIM]: the unit directions of a vertex's first two Gamma_2 edges, away from it */
 
   PetscFunctionBeginUser;
-  PetscCall(PetscCalloc1(r->nn, &side));
+  PetscCall(PetscCalloc3(r->nn, &side, r->nn, &nedges, 2 * FSI_DIM * r->nn, &dir));
   for (int g = 1; g <= 2; g++) {
     const PetscInt  nf = g == 1 ? zone->ngamma1 : zone->ngamma2, stride = g == 1 ? 3 : 2;
     const PetscInt *fc = g == 1 ? zone->gamma1 : zone->gamma2;
     for (PetscInt k = 0; k < nf; k++) {
-      PetscInt en[FSI_EDGE_NB];
+      PetscInt en[FSI_EDGE_NB], vert[2];
       FsiEdgeNodes(fc[stride * k + 1], en);
-      for (PetscInt j = 0; j < FSI_EDGE_NB - 1; j++) side[r->local[mesh->cells[FSI_P2_NB * fc[stride * k] + en[j]]]] |= g; /* the edge's two vertices */
+      for (PetscInt j = 0; j < 2; j++) vert[j] = mesh->cells[FSI_P2_NB * fc[stride * k] + en[j]]; /* the edge's two vertices */
+      for (PetscInt j = 0; j < 2; j++) {
+        const PetscInt i = r->local[vert[j]];
+        side[i] |= g;
+        if (g != 2 || nedges[i] >= 2) continue;
+        PetscReal len = 0, *d = &dir[FSI_DIM * (2 * i + nedges[i]++)];
+        for (PetscInt c = 0; c < FSI_DIM; c++) {
+          d[c] = mesh->x[FSI_DIM * vert[1 - j] + c] - mesh->x[FSI_DIM * vert[j] + c];
+          len += d[c] * d[c];
+        }
+        for (PetscInt c = 0; c < FSI_DIM; c++) d[c] /= PetscSqrtReal(len);
+      }
     }
   }
-  for (PetscInt i = 0; i < r->nn; i++) r->ncorners += side[i] == 3;
+  for (PetscInt i = 0; i < r->nn; i++) {
+    PetscReal cosine = 0;
+    for (PetscInt c = 0; c < FSI_DIM; c++) cosine += dir[FSI_DIM * 2 * i + c] * dir[FSI_DIM * (2 * i + 1) + c];
+    /* a straight boundary has its two edges opposite (cosine -1); they turn by acos(-cosine) */
+    if (side[i] == 2 && nedges[i] == 2 && -cosine < PetscCosReal(KINK_ANGLE)) side[i] = 3;
+    r->ncorners += side[i] == 3;
+  }
   PetscCall(PetscMalloc1(FSI_DIM * r->ncorners + 1, &r->corners));
   for (PetscInt i = 0, k = 0; i < r->nn; i++)
     if (side[i] == 3) {
       for (PetscInt d = 0; d < FSI_DIM; d++) r->corners[FSI_DIM * k + d] = mesh->x[FSI_DIM * r->node_of[i] + d];
       k++;
     }
-  PetscCall(PetscFree(side));
+  PetscCall(PetscFree3(side, nedges, dir));
   PetscFunctionReturn(0);
 }
 
@@ -348,7 +371,10 @@ static void MeasureCells(FsiRupture r, const PetscScalar *u, const PetscScalar *
         for (PetscInt i = 0; i < FSI_DIM; i++) X[i] += pb.N2[a] * Xe[a][i];
       res->area += pb.wdet;
       res->u_mean_zone += pb.wdet * PetscSqrtReal(uv[0] * uv[0] + uv[1] * uv[1]); /* 2D: |u| */
-      res->smax_max_zone = PetscMax(res->smax_max_zone, smax);
+      if (smax > res->smax_max_zone) {
+        res->smax_max_zone = smax;
+        for (PetscInt i = 0; i < FSI_DIM; i++) res->smax_max_at[i] = X[i];
+      }
       res->smax_mean_zone += pb.wdet * smax;
       res->smax_l2_zone += pb.wdet * smax * smax;
       if (CornerDistance(r, X) >= r->corner_distance) res->smax_max_away = PetscMax(res->smax_max_away, smax);
@@ -376,7 +402,14 @@ static void MeasureFacets(FsiRupture r, const PetscScalar *u, const PetscScalar 
         FsiBasisAtPoint((const PetscReal(*)[FSI_DIM])xe, fp.xi, &pb);
         ClotPoint(r, sol, dofs, &pb, uv, S);
         const PetscReal ds = ql->w[g] * fp.ds, umag = PetscSqrtReal(uv[0] * uv[0] + uv[1] * uv[1]), smax = T2MaxShear((const PetscReal(*)[FSI_DIM])S); /* 2D: |u| */
-        res->smax_max_zone = PetscMax(res->smax_max_zone, smax);
+        if (smax > res->smax_max_zone) {
+          PetscReal X[FSI_DIM] = {0}, Xe[FSI_P2_NB][FSI_DIM];
+          ZoneCellCoordinates(r, NULL, c, Xe);
+          for (PetscInt a = 0; a < FSI_P2_NB; a++)
+            for (PetscInt i = 0; i < FSI_DIM; i++) X[i] += pb.N2[a] * Xe[a][i];
+          res->smax_max_zone = smax;
+          for (PetscInt i = 0; i < FSI_DIM; i++) res->smax_max_at[i] = X[i];
+        }
         if (side == 1) {
           res->u_mean_gamma1 += ds * umag;
           res->smax_mean_gamma1 += ds * smax;

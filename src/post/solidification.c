@@ -163,6 +163,7 @@ static PetscErrorCode RuptureRank0(FsiSolidification s, PetscInt step, PetscReal
   Peak(r->u_mean_gamma2, &pk->u_mean_gamma2, t, &s->peak_time[2]);
   Peak(r->force_gamma1_norm, &pk->force_gamma1_norm, t, &s->peak_time[3]);
   Peak(r->smax_mean_gamma1, &pk->smax_mean_gamma1, t, &s->peak_time[4]);
+  if (r->smax_max_zone > pk->smax_max_zone) PetscCall(PetscArraycpy(pk->smax_max_at, r->smax_max_at, FSI_DIM));
   Peak(r->smax_max_zone, &pk->smax_max_zone, t, &s->peak_time[5]);
   Peak(r->smax_mean_zone, &pk->smax_mean_zone, t, &s->peak_time[6]);
   Peak(r->smax_l2_zone, &pk->smax_l2_zone, t, &s->peak_time[7]);
@@ -262,7 +263,10 @@ static PetscErrorCode RuptureSection(FsiSolidification s, FsiJson *j)
       PetscCall(FsiJsonBeginObject(j, names[k]));
       PetscCall(FsiJsonReal(j, "peak", values[k]));
       PetscCall(FsiJsonReal(j, "time", s->peak_time[k]));
-      if (mesh_dependent[k]) PetscCall(FsiJsonBool(j, "mesh_dependent", PETSC_TRUE));
+      if (mesh_dependent[k]) {
+        PetscCall(FsiJsonBool(j, "mesh_dependent", PETSC_TRUE));
+        PetscCall(JsonPoint(j, "at", pk->smax_max_at, FSI_DIM));
+      }
       PetscCall(FsiJsonEndObject(j));
     }
   }
