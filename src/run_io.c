@@ -50,6 +50,8 @@ static PetscErrorCode RegisterRunSummary(FsiRun run)
     if (L->active[f]) PetscCall(FsiRegistrySummaryInt(reg, FsiFieldNames[f], &L->ncount[f], NULL));
   PetscCall(FsiRegistrySummaryEnd(reg));
   PetscCall(FsiRegistrySummaryBool(reg, "steady", &run->c.steady));
+  PetscCall(FsiRegistrySummaryString(reg, "time_scheme", FsiTimeIntegratorScheme(run->ti)->name, NULL));
+  if (!strcmp(FsiTimeIntegratorScheme(run->ti)->name, "theta")) PetscCall(FsiRegistrySummaryReal(reg, "time_theta", &run->c.time_theta, NULL));
   PetscCall(FsiRegistrySummaryInt(reg, "steps", &run->steps, NULL));
   PetscCall(FsiRegistrySummaryInt(reg, "rejected_steps", &run->sc.rejections, NULL));
   PetscCall(FsiRegistrySummaryString(reg, "restarted_from", run->restart, &run->restarted));
@@ -186,6 +188,10 @@ static PetscErrorCode RunRecord(FsiRun run, FsiCheckpoint *ck)
   PetscCall(PetscStrncpy(scheme, run->scheme_name, sizeof scheme));
   PetscCall(FsiCheckpointString(ck, "scheme", sizeof scheme, scheme));
   PetscCheck(!strcmp(scheme, run->scheme_name), run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written by -scheme %s, this run uses %s", ck->path, scheme, run->scheme_name);
+  char time_scheme[32];
+  PetscCall(PetscStrncpy(time_scheme, FsiTimeIntegratorScheme(run->ti)->name, sizeof time_scheme));
+  PetscCall(FsiCheckpointString(ck, "time_scheme", sizeof time_scheme, time_scheme));
+  PetscCheck(!strcmp(time_scheme, FsiTimeIntegratorScheme(run->ti)->name), run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written by -time_scheme %s, this run uses %s", ck->path, time_scheme, FsiTimeIntegratorScheme(run->ti)->name);
   PetscCall(FsiCheckpointInts(ck, "identity", 3, ident));
   PetscCheck(ident[0] == prob->layout->N && ident[1] == prob->mesh->ncells, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s holds %d unknowns on %d cells, this run has %d on %d: another mesh or case", ck->path, (int)ident[0], (int)ident[1],
              (int)prob->layout->N, (int)prob->mesh->ncells);

@@ -31,6 +31,7 @@ test('wall', test_wall, args : ['-data_dir', meson.current_source_dir()], suite 
 
 test_newton_fsi = executable('test_newton_fsi', 'test_newton_fsi.c', dependencies : stenofsi_dep)
 test('newton_fsi', test_newton_fsi, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)
+test('time_order', python, args : [files('test_time_order.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'verification', env : test_env, timeout : 900, depends : stenofsi_exe)
 test('csm', python, args : [files('test_csm.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'verification', env : test_env, timeout : 300, depends : stenofsi_exe)
 test('turek_hron_fsi1', python, args : [files('test_turek_hron.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, depends : stenofsi_exe)
 test('schemes', python, args : [files('test_schemes.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
@@ -44,6 +45,9 @@ test('newton', test_newton, suite : 'unit', env : test_env)
 
 test_history = executable('test_history', 'test_history.c', dependencies : stenofsi_dep)
 test('history', test_history, suite : 'unit', env : test_env)
+
+test_time = executable('test_time', 'test_time.c', dependencies : stenofsi_dep)
+test('time_schemes', test_time, args : ['-data_dir', meson.current_source_dir()], suite : 'unit', env : test_env)
 
 test_zone_rupture = executable('test_zone_rupture', 'test_zone_rupture.c', dependencies : stenofsi_dep)
 test('zone_rupture', test_zone_rupture, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)

@@ -58,7 +58,7 @@ def run_dir(out, label, rule):
 
 def complete(d):
     s = sr.summary(d)
-    return s is not None and s.get('status') == 'completed'
+    return s is not None and s.get('status') == 'ok'
 
 
 def one_config(out, label, dt, opts, t_final, log):
@@ -83,7 +83,7 @@ def one_config(out, label, dt, opts, t_final, log):
 def figures(d):
     """The zone and rupture figures of one run directory (None if not complete)."""
     s = sr.summary(d)
-    if not s or s.get('status') != 'completed' or 'zone' not in s:
+    if not s or s.get('status') != 'ok' or 'zone' not in s:
         return None
     z, r = s['zone'], s.get('rupture', {})
     f = {'cells_mesh': s['cells'], 'dofs': s['dofs'], 'wall_time_s': s['wall_time_s'], 'steps': s['steps'],
@@ -208,6 +208,47 @@ def plot(out, results):
         plt.close(fig)
 
 
+def corner_profile(d, t_want=3.25, foot=(0.016, 0.0)):
+    """The clot's sigma_max against the distance r from the plaque's foot (the corner where the
+    largest value sits), from the rupture snapshot nearest t_want: the nodal values (cell
+    averages) binned in r, and the exponent a of sigma_max ~ r^-a fitted over 2 h_min <= r <=
+    r_max / 2 (h_min the smallest edge at the foot, r_max the farthest zone node)."""
+    try:
+        import numpy as np
+        import paper_figures as pf
+    except ImportError:
+        return None
+    pvd = os.path.join(d, 'rupture.pvd')
+    if not os.path.exists(pvd):
+        return None
+    import re
+    sets = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', open(pvd).read())
+    if not sets:
+        return None
+    t, f = min(sets, key=lambda tf: abs(float(tf[0]) - t_want))
+    pts, cells, pd, _ = pf.read_vtu(os.path.join(d, f))
+    smax = pd['max_shear_stress']
+    used = np.unique(cells)
+    r = np.hypot(pts[used, 0] - foot[0], pts[used, 1] - foot[1])
+    v = smax[used]
+    at_foot = np.where(np.isin(cells[:, :3], used[r < 1e-12]).any(axis=1))[0]
+    if not len(at_foot):
+        return None
+    edges = [np.linalg.norm(pts[cells[c, a]] - pts[cells[c, b]]) for c in at_foot for a, b in ((0, 1), (1, 2), (2, 0))]
+    h = min(edges)
+    sel = (r >= 2 * h) & (r <= r.max() / 2) & (v > 0)
+    a = None
+    if sel.sum() >= 4:
+        a = -np.polyfit(np.log(r[sel]), np.log(v[sel]), 1)[0]
+    bins = np.geomspace(max(h, 1e-7), r.max(), 8)
+    prof = []
+    for lo, hi in zip(bins[:-1], bins[1:]):
+        m = (r >= lo) & (r < hi)
+        if m.any():
+            prof.append((float(np.sqrt(lo * hi)), float(v[m].mean()), int(m.sum())))
+    return {'t': float(t), 'h_foot': float(h), 'exponent': None if a is None else float(a), 'points': int(sel.sum()), 'profile': prof, 'value_at_foot': float(v[r < 1e-12].max())}
+
+
 def peer_figures(d):
     """The FreeFem++ peer's zone and rupture figures (its zone_t0.txt, mesh_info.txt and
     rupture.csv), in this tool's keys where the quantity is the same."""
@@ -305,6 +346,20 @@ def main():
             exps = power_fit([h for h, _ in rows], [f.get('smax_max_zone') for _, f in rows])
             if n != 'dt' and exps is not None:
                 md += ['Largest sigma_max in R_s ~ h^%.2f over this series (a corner singularity r^-a shows as h^-a).' % exps, '']
+    # the singular exponent at the foot, from the finest run of each mesh series
+    md += ['### sigma_max near the plaque foot (rupture snapshot at t = 3.25 s, rule mean)', '',
+           '| run | h at the foot (m) | sigma_max at the foot node (Pa) | fitted a in sigma_max ~ r^-a | points | profile (r m: mean sigma_max Pa) |', '|---|---|---|---|---|---|']
+    for n in names:
+        if n == 'dt':
+            continue
+        for label, h, _, _ in SERIES[n]:
+            cp = corner_profile(run_dir(a.out, label, 'mean'))
+            if cp:
+                results.setdefault('corner_profile', {})[label] = cp
+                md.append('| %s | %s | %s | %s | %d | %s |' % (label, fmt(cp['h_foot']), fmt(cp['value_at_foot']), fmt(cp['exponent']), cp['points'],
+                                                             ', '.join('%.2g: %.3g' % (x, y) for x, y, _ in cp['profile'])))
+    md.append('')
+    json.dump(results, open(os.path.join(a.out, 'convergence.json'), 'w'), indent=1)
     peers = []
     for spec in a.peer:
         label, _, d = spec.partition('=')

@@ -23,6 +23,8 @@ typedef struct {
   char         output_dir[PETSC_MAX_PATH_LEN];
   PetscReal    t_final, dt;
   PetscBool    steady;
+  char         time_scheme[32]; /* backward_euler, bdf2, theta (time.h) */
+  PetscReal    time_theta;
   PetscInt     output_every;
   PetscInt     noutput_times;
   PetscReal    output_times[FSI_MAX_OUT_TIMES];

@@ -8,9 +8,15 @@
  * Schemes are entries of a table (FsiTimeSchemeOps): each says, from its history, the
  * shift, U_ref and the time at which the residual is evaluated.
  *   steady:         no time derivative (shift 0, no U_ref): one solve at t_final;
- *   backward_euler: shift = 1/dt, U_ref = U^n (first order).
- * A new scheme (BDF2: shift = (1 + 2r)/((1 + r) dt), U_ref from U^n and U^{n-1}, r the step
- * ratio; the theta method in its one-stage form) is one more entry. */
+ *   backward_euler: shift = 1/dt, U_ref = U^n (first order);
+ *   bdf2:           variable steps, shift = (1 + 2r)/((1 + r) dt), U_ref = ((1 + r)^2 U^n -
+ *                   r^2 U^{n-1})/(1 + 2r), r = dt/(t^n - t^{n-1}) (second order);
+ *   theta:          on the rate, shift = 1/(theta dt), U_ref = U^n + (1 - theta) dt U_t^n, the
+ *                   rate U_t^n kept from the previous step (theta = 1/2: trapezoidal).
+ * The multistep schemes start with a backward Euler step.  Every field sees the same U_t, so
+ * the mesh velocity xi_t is the scheme's own and the interface condition v = xi_t holds in it.
+ * A coefficient lagged by one step (the modified Carreau law's viscosity, the partitioned
+ * scheme's lagged convection and geometry) stays first order whatever the scheme. */
 #ifndef STENOFSI_TIME_H
 #define STENOFSI_TIME_H
 
@@ -34,6 +40,7 @@ typedef struct {
   const char *description;
   PetscInt    order;    /* of accuracy */
   PetscInt    nhistory; /* accepted states kept (U^n, U^{n-1}, ...) */
+  PetscBool   needs_rate; /* keeps the last step's U_t */
   /* the step's shift and U_ref (NULL: no time derivative) from the history, dt the step */
   PetscErrorCode (*reference)(FsiTimeIntegrator, PetscReal dt, PetscReal *shift, Vec U_ref);
 } FsiTimeSchemeOps;
@@ -44,6 +51,9 @@ struct _n_FsiTimeIntegrator {
   Vec                     history[FSI_TIME_MAX_HISTORY]; /* [0] = U^n, the last accepted state */
   PetscReal               t[FSI_TIME_MAX_HISTORY];       /* their times */
   PetscInt                naccepted;                     /* states in the history */
+  Vec                     rate;                          /* U_t of the last accepted step (needs_rate) */
+  PetscBool               rate_valid;
+  PetscReal               theta;                         /* the theta scheme's */
   FsiTimeDerivative       derivative;                    /* of the step in progress */
 };
 
@@ -56,8 +66,10 @@ static inline PetscBool FsiTimeStepChanged(PetscReal dt_old, PetscReal dt_new)
   return (PetscBool)(PetscAbsReal(dt_new - dt_old) > 1e-9 * PetscAbsReal(dt_new));
 }
 
-/* name: "steady" or "backward_euler" (the table in time.c) */
+/* name: "steady", "backward_euler", "bdf2" or "theta" (the table in time.c) */
 PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTimeIntegrator *ti);
+PetscErrorCode FsiTimeIntegratorSetTheta(FsiTimeIntegrator ti, PetscReal theta);
+const FsiTimeSchemeOps *FsiTimeIntegratorScheme(FsiTimeIntegrator ti);
 PetscErrorCode FsiTimeIntegratorDestroy(FsiTimeIntegrator *ti);
 PetscBool      FsiTimeIntegratorIsSteady(FsiTimeIntegrator ti);
 /* The initial state at time t0: the history's only state. */

@@ -20,9 +20,50 @@ static PetscErrorCode BackwardEulerReference(FsiTimeIntegrator ti, PetscReal dt,
   PetscFunctionReturn(0);
 }
 
-static const FsiTimeSchemeOps        steady         = {"steady", "no time derivative: one solve at -t_final", 0, 1, SteadyReference};
-static const FsiTimeSchemeOps        backward_euler = {"backward_euler", "backward Euler, U_t = (U - U^n)/dt (first order)", 1, 1, BackwardEulerReference};
-static const FsiTimeSchemeOps *const schemes[]      = {&steady, &backward_euler, NULL};
+/* BDF2 with variable steps, r = dt / (t^n - t^{n-1}):
+ *   U_t = [(1 + 2r)/(1 + r) U - (1 + r) U^n + r^2/(1 + r) U^{n-1}] / dt,
+ * so shift = (1 + 2r)/((1 + r) dt), U_ref = ((1 + r)^2 U^n - r^2 U^{n-1})/(1 + 2r) (r = 1: (4 U^n -
+ * U^{n-1})/3).  The first step, with one state, is backward Euler.  Zero-stable for r < 1 +
+ * sqrt 2 (the step control grows a cut step by -dt_growth, 2 by default). */
+static PetscErrorCode BDF2Reference(FsiTimeIntegrator ti, PetscReal dt, PetscReal *shift, Vec U_ref)
+{
+  PetscFunctionBeginUser;
+  if (ti->naccepted < 2) {
+    PetscCall(BackwardEulerReference(ti, dt, shift, U_ref));
+    PetscFunctionReturn(0);
+  }
+  const PetscReal r = dt / (ti->t[0] - ti->t[1]);
+  PetscCheck(r < 1 + PETSC_SQRT2, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "BDF2: the step ratio %g is at or above 1 + sqrt 2, where the scheme is unstable: lower -dt_growth", (double)r);
+  *shift = (1 + 2 * r) / ((1 + r) * dt);
+  PetscCall(VecCopy(ti->history[1], U_ref));
+  PetscCall(VecAXPBY(U_ref, PetscSqr(1 + r) / (1 + 2 * r), -r * r / (1 + 2 * r), ti->history[0]));
+  PetscFunctionReturn(0);
+}
+
+/* The theta method on the rate: U^{n+1} = U^n + dt ((1 - theta) U_t^n + theta U_t^{n+1}), the
+ * residual at t^{n+1} with U_t^{n+1} = (U - U^n - (1 - theta) dt U_t^n)/(theta dt): shift =
+ * 1/(theta dt), U_ref = U^n + (1 - theta) dt U_t^n; U_t^n is the rate the previous step's
+ * residual saw.  theta = 1/2: the trapezoidal rule (Crank-Nicolson), second order, no
+ * numerical damping; theta = 1/2 + dt: damped, first order in theory, close to second.  The
+ * initial rate is zero (a run starts at rest); without a rate (none set) a step is backward
+ * Euler. */
+static PetscErrorCode ThetaReference(FsiTimeIntegrator ti, PetscReal dt, PetscReal *shift, Vec U_ref)
+{
+  PetscFunctionBeginUser;
+  if (!ti->rate_valid) {
+    PetscCall(BackwardEulerReference(ti, dt, shift, U_ref));
+    PetscFunctionReturn(0);
+  }
+  *shift = 1.0 / (ti->theta * dt);
+  PetscCall(VecWAXPY(U_ref, (1 - ti->theta) * dt, ti->rate, ti->history[0]));
+  PetscFunctionReturn(0);
+}
+
+static const FsiTimeSchemeOps        steady         = {"steady", "no time derivative: one solve at -t_final", 0, 1, PETSC_FALSE, SteadyReference};
+static const FsiTimeSchemeOps        backward_euler = {"backward_euler", "backward Euler, U_t = (U - U^n)/dt (first order)", 1, 1, PETSC_FALSE, BackwardEulerReference};
+static const FsiTimeSchemeOps        bdf2           = {"bdf2", "BDF2 with variable steps (second order; the first step backward Euler)", 2, 2, PETSC_FALSE, BDF2Reference};
+static const FsiTimeSchemeOps        theta          = {"theta", "theta method on the rate, -time_theta (0.5: trapezoidal, second order; the first step backward Euler)", 2, 1, PETSC_TRUE, ThetaReference};
+static const FsiTimeSchemeOps *const schemes[]      = {&steady, &backward_euler, &bdf2, &theta, NULL};
 
 PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTimeIntegrator *out)
 {
@@ -37,9 +78,11 @@ PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTi
   }
   if (!ti->ops) {
     PetscCall(PetscFree(ti));
-    SETERRQ(layout->comm, PETSC_ERR_USER_INPUT, "unknown time scheme %s (available: steady, backward_euler)", name);
+    SETERRQ(layout->comm, PETSC_ERR_USER_INPUT, "unknown time scheme %s (available: backward_euler, bdf2, theta; steady)", name);
   }
   ti->layout = layout;
+  ti->theta  = 0.5;
+  if (ti->ops->needs_rate) PetscCall(FsiLayoutCreateGlobalVector(layout, &ti->rate));
   for (PetscInt k = 0; k < ti->ops->nhistory; k++) PetscCall(FsiLayoutCreateGlobalVector(layout, &ti->history[k]));
   if (ti->ops->order > 0) {
     PetscCall(FsiLayoutCreateGlobalVector(layout, &ti->derivative.U_ref));
@@ -56,6 +99,7 @@ PetscErrorCode FsiTimeIntegratorDestroy(FsiTimeIntegrator *ti)
   for (PetscInt k = 0; k < FSI_TIME_MAX_HISTORY; k++) PetscCall(VecDestroy(&(*ti)->history[k]));
   PetscCall(VecDestroy(&(*ti)->derivative.U_ref));
   PetscCall(VecDestroy(&(*ti)->derivative.U_ref_loc));
+  PetscCall(VecDestroy(&(*ti)->rate));
   PetscCall(PetscFree(*ti));
   PetscFunctionReturn(0);
 }
@@ -71,7 +115,26 @@ PetscErrorCode FsiTimeIntegratorSetInitial(FsiTimeIntegrator ti, Vec U0, PetscRe
   PetscCall(VecCopy(U0, ti->history[0]));
   ti->t[0]      = t0;
   ti->naccepted = 1;
+  /* the runs start at rest: the initial rate is zero (inflow waveforms with a zero derivative
+   * at t = 0, the paper's sin^2 and the cosine ramp, are consistent with it) */
+  if (ti->rate) {
+    PetscCall(VecZeroEntries(ti->rate));
+    ti->rate_valid = PETSC_TRUE;
+  }
   PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiTimeIntegratorSetTheta(FsiTimeIntegrator ti, PetscReal theta)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(theta >= 0.5 && theta <= 1, ti->layout->comm, PETSC_ERR_USER_INPUT, "-time_theta must lie in [0.5, 1] (got %g): below 0.5 the theta method is unstable", (double)theta);
+  ti->theta = theta;
+  PetscFunctionReturn(0);
+}
+
+const FsiTimeSchemeOps *FsiTimeIntegratorScheme(FsiTimeIntegrator ti)
+{
+  return ti->ops;
 }
 
 PetscErrorCode FsiTimeIntegratorBeginStep(FsiTimeIntegrator ti, PetscReal t_new, PetscReal dt, const FsiTimeDerivative **derivative)
@@ -105,6 +168,11 @@ PetscErrorCode FsiTimeIntegratorAccept(FsiTimeIntegrator ti, Vec U, PetscReal t_
   const PetscInt nh = ti->ops->nhistory;
 
   PetscFunctionBeginUser;
+  /* the rate of the step just accepted, as its residual saw it (before the history moves) */
+  if (ti->rate) {
+    PetscCall(FsiTimeIntegratorRate(ti, U, ti->rate));
+    ti->rate_valid = PETSC_TRUE;
+  }
   /* rotate: the oldest vector becomes the newest */
   Vec oldest = ti->history[nh - 1];
   for (PetscInt k = nh - 1; k > 0; k--) {
@@ -126,7 +194,7 @@ Vec FsiTimeIntegratorPrevious(FsiTimeIntegrator ti)
 PetscErrorCode FsiTimeIntegratorCheckpoint(FsiTimeIntegrator ti, FsiCheckpoint *ck)
 {
   char     tag[32];
-  PetscInt n = ti->naccepted;
+  PetscInt n = ti->naccepted, rate_valid = ti->rate_valid;
 
   PetscFunctionBeginUser;
   PetscCall(FsiCheckpointInts(ck, "time_history_n", 1, &n));
@@ -136,5 +204,10 @@ PetscErrorCode FsiTimeIntegratorCheckpoint(FsiTimeIntegrator ti, FsiCheckpoint *
     PetscCall(FsiCheckpointVec(ck, tag, ti->history[k]));
   }
   ti->naccepted = n;
+  if (ti->rate) {
+    PetscCall(FsiCheckpointInts(ck, "time_rate_valid", 1, &rate_valid));
+    PetscCall(FsiCheckpointVec(ck, "time_rate", ti->rate));
+    ti->rate_valid = (PetscBool)rate_valid;
+  }
   PetscFunctionReturn(0);
 }

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""The time schemes' order through the whole code (assembly, strong rows, Newton), by
+self-convergence on one mesh: the paper geometry with rigid walls (cases/paper_rigid.opts,
+Carreau blood, the paper's sin^2 inflow), -mesh_size_factor 2, t in [0, 0.2] s, with dt =
+0.02, 0.01, 0.005, 0.0025 s.  The spatial error is the same in every run and cancels in the
+differences d_k = max over the common instants of |q(dt_k) - q(dt_k / 2)| of each probe
+series q (speed and pressure at A, B, C, and the largest speed); the observed order on the
+finest pair, log2(d_2 / d_3), must be at least the scheme's less 0.25 for every series, and
+their median within 0.25 of it: backward Euler 1, BDF2 2, theta = 1/2 (trapezoidal) 2 (a
+speed |v| is not smooth where v crosses 0: B, in the slow corner, drifts first, either way).  Exact Newton and a tight
+tolerance (-newton_rtol 1e-11) keep the solver's error below the differences (1e-7 of the
+series' scale at the finest pair).
+usage: test_time_order.py STENOFSI CASE_DIR WORK_DIR"""
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+from checks import check, finish
+
+exe, case_dir, work = sys.argv[1], sys.argv[2], sys.argv[3]
+DTS = (0.02, 0.01, 0.005, 0.0025)
+T = 0.2
+EXPECTED = {'backward_euler': 1.0, 'bdf2': 2.0, 'theta': 2.0}
+
+
+def run(scheme, dt):
+    out = os.path.join(work, 'time_order_%s_%g' % (scheme, dt))
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [exe, os.path.join(case_dir, 'paper_rigid.opts'), '-mesh_size_factor', '2', '-t_final', str(T), '-dt', str(dt), '-time_scheme', scheme, '-output_dir', out,
+           '-output_every', '0', '-output_times', str(T), '-quiet', '-newton_max_setup_calls', '1', '-newton_rtol', '1e-11']
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode:
+        check('%s, dt = %g: the run completes' % (scheme, dt), False, r.stderr.strip()[-300:])
+        return None
+    rows = [x for x in csv.DictReader(open(os.path.join(out, 'series.csv'))) if x.get('accepted', '1') == '1']
+    shutil.rmtree(out, ignore_errors=True)
+    return {round(float(x['t']), 9): x for x in rows}
+
+
+for scheme, expected in EXPECTED.items():
+    res = [run(scheme, dt) for dt in DTS]
+    if None in res:
+        continue
+    times = [t for t in res[0] if t > 0]  # the coarsest run's instants, common to all
+    cols = [c for c in res[0][times[-1]] if c.endswith('_speed') or c.endswith('_pressure')]
+    orders = {}
+    for col in cols:
+        d = [max(abs(float(res[k][t][col]) - float(res[k + 1][t][col])) for t in times) for k in range(len(DTS) - 1)]
+        order = math.log2(d[-2] / d[-1]) if d[-1] > 0 else float('inf')
+        print('     %-14s %-12s differences %s  orders %s' % (scheme, col, ' '.join('%.2e' % x for x in d), ' '.join('%.2f' % math.log2(d[k] / d[k + 1]) for k in range(len(d) - 1))))
+        orders[col] = order
+    low = min(orders, key=orders.get)
+    median = sorted(orders.values())[len(orders) // 2]
+    check('%s: observed order on the finest pair at least %g - 0.25 for every series (lowest: %s, %.3f)' % (scheme, expected, low, orders[low]), orders[low] >= expected - 0.25)
+    check('%s: the median observed order within 0.25 of %g (%.3f)' % (scheme, expected, median), abs(median - expected) <= 0.25)
+
+# the multistep schemes' extra history (U^{n-1}; the last rate) is in the checkpoint: a run
+# restarted from step 5 is bitwise equal to one never stopped
+for scheme in ('bdf2', 'theta'):
+    out = os.path.join(work, 'time_restart_%s' % scheme)
+    shutil.rmtree(out, ignore_errors=True)
+    base = [exe, os.path.join(case_dir, 'paper_rigid.opts'), '-mesh_size_factor', '2', '-t_final', '0.1', '-dt', '0.01', '-time_scheme', scheme, '-output_every', '0', '-quiet']
+    r1 = subprocess.run(base + ['-output_dir', out, '-checkpoint_every', '5'], capture_output=True, text=True)
+    full = open(os.path.join(out, 'series.csv')).read().splitlines() if r1.returncode == 0 else []
+    r2 = subprocess.run(base + ['-output_dir', out, '-restart', os.path.join(out, 'checkpoints', 'step_000005.chk')], capture_output=True, text=True)
+    again = open(os.path.join(out, 'series.csv')).read().splitlines() if r2.returncode == 0 else []
+    header = full[0].split(',') if full else []
+    keep = [i for i, c in enumerate(header) if c != 'step_time_s']
+    strip = lambda lines: [[row.split(',')[i] for i in keep] for row in lines]
+    check('%s: restarted from step 5, the series is bitwise that of the uninterrupted run' % scheme, r1.returncode == 0 and r2.returncode == 0 and len(full) == 12 and strip(full) == strip(again),
+          (r1.stderr + r2.stderr).strip()[-300:])
+    shutil.rmtree(out, ignore_errors=True)
+finish()
