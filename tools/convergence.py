@@ -57,8 +57,9 @@ def run_dir(out, label, rule):
 
 
 def complete(d):
+    """A finished run of its rule (the directory's name)."""
     s = sr.summary(d)
-    return s is not None and s.get('status') == 'ok'
+    return s is not None and s.get('status') == 'ok' and s.get('zone', {}).get('rule') == os.path.basename(os.path.normpath(d))
 
 
 def one_config(out, label, dt, opts, t_final, log):
@@ -84,6 +85,8 @@ def figures(d):
     """The zone and rupture figures of one run directory (None if not complete)."""
     s = sr.summary(d)
     if not s or s.get('status') != 'ok' or 'zone' not in s:
+        return None
+    if s['zone'].get('rule') != os.path.basename(os.path.normpath(d)):  # a branch copied but not yet rerun
         return None
     z, r = s['zone'], s.get('rupture', {})
     f = {'cells_mesh': s['cells'], 'dofs': s['dofs'], 'wall_time_s': s['wall_time_s'], 'steps': s['steps'],
