@@ -103,6 +103,7 @@ PetscErrorCode FsiCaseSetFromOptions(MPI_Comm comm, const char *case_file, FsiCa
   c->t_final          = 4;
   c->dt               = 0.01;
   c->time_theta       = 0.5;
+  c->time_start_at_rest = PETSC_TRUE;
   c->output_every     = 10;
   PetscCall(PetscStrncpy(c->time_scheme, "backward_euler", sizeof c->time_scheme));
   if (case_file) {
@@ -123,6 +124,7 @@ PetscErrorCode FsiCaseSetFromOptions(MPI_Comm comm, const char *case_file, FsiCa
   PetscCall(PetscOptionsReal("-dt", "time step [s]", NULL, c->dt, &c->dt, NULL));
   PetscCall(PetscOptionsBool("-steady", "solve the steady problem once (inflow at -t_final)", NULL, c->steady, &c->steady, NULL));
   PetscCall(PetscOptionsString("-time_scheme", "time integration of the whole coupled system: backward_euler (first order), bdf2 (variable steps, second order), theta (on the rate, -time_theta)", NULL, c->time_scheme, c->time_scheme, sizeof c->time_scheme, NULL));
+  PetscCall(PetscOptionsBool("-time_start_at_rest", "theta: the run starts at rest with a zero rate (data with a zero derivative at t = 0, the paper's inflow); false: its first step is backward Euler (an impulsive start)", NULL, c->time_start_at_rest, &c->time_start_at_rest, NULL));
   PetscCall(PetscOptionsReal("-time_theta", "theta of -time_scheme theta: 0.5 trapezoidal (Crank-Nicolson), up to 1 (backward Euler) [-]", NULL, c->time_theta, &c->time_theta, NULL));
   PetscCall(PetscOptionsInt("-output_every", "write the VTU fields every N steps (0: only at -output_times and the end) [-]", NULL, c->output_every, &c->output_every, NULL));
   PetscCall(PetscOptionsString("-output_times", "also write the VTU fields at the steps nearest these times, t1,t2,... [s]", NULL, times, times, sizeof times, NULL));

@@ -192,6 +192,9 @@ static PetscErrorCode RunRecord(FsiRun run, FsiCheckpoint *ck)
   PetscCall(PetscStrncpy(time_scheme, FsiTimeIntegratorScheme(run->ti)->name, sizeof time_scheme));
   PetscCall(FsiCheckpointString(ck, "time_scheme", sizeof time_scheme, time_scheme));
   PetscCheck(!strcmp(time_scheme, FsiTimeIntegratorScheme(run->ti)->name), run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written by -time_scheme %s, this run uses %s", ck->path, time_scheme, FsiTimeIntegratorScheme(run->ti)->name);
+  PetscReal theta = run->c.time_theta;
+  PetscCall(FsiCheckpointReals(ck, "time_theta", 1, &theta));
+  PetscCheck(strcmp(time_scheme, "theta") || theta == run->c.time_theta, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s was written with -time_theta %g, this run uses %g", ck->path, (double)theta, (double)run->c.time_theta);
   PetscCall(FsiCheckpointInts(ck, "identity", 3, ident));
   PetscCheck(ident[0] == prob->layout->N && ident[1] == prob->mesh->ncells, run->comm, PETSC_ERR_USER_INPUT, "checkpoint %s holds %d unknowns on %d cells, this run has %d on %d: another mesh or case", ck->path, (int)ident[0], (int)ident[1],
              (int)prob->layout->N, (int)prob->mesh->ncells);

@@ -146,11 +146,9 @@ for name, args in RUNS:
     if name == 'paper_zone_t0.2':
         # not a stored value: the geometry's.  The zone lies on the plaque's downstream foot
         # (meshes/stenosis2d.geo: x = xc + lsd = 0.016 m, y = 0), a corner of the wall that the
-        # rupture solve must list among the clot's singular points, and the pointwise largest
-        # sigma_max, which sits on a corner, is marked mesh-dependent.
+        # rupture solve must list among the clot's singular points.
         rup = new_summary.get('rupture', {})
         foot = [c for c in rup.get('corners', []) if abs(c[0] - 0.016) < 1e-9 and abs(c[1]) < 1e-9]
         check('%s: the plaque foot (0.016, 0) m is a corner of the zone' % name, len(foot) == 1, 'corners %s' % rup.get('corners'))
-        check('%s: the largest sigma_max is marked mesh-dependent' % name, rup.get('smax_max_zone', {}).get('mesh_dependent') is True)
     shutil.rmtree(out, ignore_errors=True)
 finish()

@@ -7,14 +7,15 @@
  * Steps alternate between h and 0.6 h (variable steps: BDF2's ratio r = 0.6 and 1/0.6), to
  * t = 1 s; h = 0.1, 0.05, 0.025, 0.0125 s.  Asserted: the observed order of the error at
  * t = 1 s on the finest pair (backward Euler 1, BDF2 2, theta = 1/2 2, within 0.15); theta = 1
- * gives backward Euler's values exactly; BDF2 refuses a step ratio of 3 (above 1 + sqrt 2)
+ * gives backward Euler's values exactly; theta = 1/2 started by a backward Euler step (not at
+ * rest) is second order too; BDF2 refuses a step ratio of 3 (above 1 + sqrt 2)
  * with an error, not a wrong answer. */
 #include "fixtures.h"
 
 static const PetscReal lambdas[4] = {-1, -4, -16, -64};
 
 /* the error max_i |y_i(1) - cos 1| of a scheme at base step h */
-static PetscErrorCode Integrate(FsiLayout layout, const char *scheme, PetscReal theta, PetscReal h, PetscReal *err, Vec U_final)
+static PetscErrorCode Integrate(FsiLayout layout, const char *scheme, PetscReal theta, PetscBool at_rest, PetscReal h, PetscReal *err, Vec U_final)
 {
   FsiTimeIntegrator ti;
   Vec               U;
@@ -24,6 +25,7 @@ static PetscErrorCode Integrate(FsiLayout layout, const char *scheme, PetscReal 
   PetscFunctionBeginUser;
   PetscCall(FsiTimeIntegratorCreate(layout, scheme, &ti));
   PetscCall(FsiTimeIntegratorSetTheta(ti, theta));
+  PetscCall(FsiTimeIntegratorSetStartAtRest(ti, at_rest));
   PetscCall(FsiLayoutCreateGlobalVector(layout, &U));
   PetscCall(VecSet(U, 1.0));
   PetscCall(FsiTimeIntegratorSetInitial(ti, U, 0));
@@ -75,7 +77,7 @@ int main(int argc, char **argv)
     PetscReal err[4];
     char      label[160];
     for (int l = 0; l < 4; l++) {
-      PetscCall(Integrate(prob->layout, schemes[s], 0.5, hs[l], &err[l], NULL));
+      PetscCall(Integrate(prob->layout, schemes[s], 0.5, PETSC_TRUE, hs[l], &err[l], NULL));
       PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     %-14s h = %-6g error at t = 1 s: %.4e\n", schemes[s], (double)hs[l], (double)err[l]));
     }
     const PetscReal order = PetscLog2Real(err[2] / err[3]);
@@ -87,13 +89,22 @@ int main(int argc, char **argv)
     PetscReal e;
     PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &Ube));
     PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &Uth));
-    PetscCall(Integrate(prob->layout, "backward_euler", 0.5, 0.05, &e, Ube));
-    PetscCall(Integrate(prob->layout, "theta", 1.0, 0.05, &e, Uth));
+    PetscCall(Integrate(prob->layout, "backward_euler", 0.5, PETSC_TRUE, 0.05, &e, Ube));
+    PetscCall(Integrate(prob->layout, "theta", 1.0, PETSC_TRUE, 0.05, &e, Uth));
     PetscCall(VecAXPY(Uth, -1.0, Ube));
     PetscCall(VecNorm(Uth, NORM_INFINITY, &e));
     CHECK_LE("theta = 1 is backward Euler: largest difference of the states at t = 1 s", e, 0.0);
     PetscCall(VecDestroy(&Ube));
     PetscCall(VecDestroy(&Uth));
+  }
+  {
+    /* theta = 1/2 started by a backward Euler step (not at rest): still second order */
+    PetscReal err[4];
+    for (int l = 0; l < 4; l++) PetscCall(Integrate(prob->layout, "theta", 0.5, PETSC_FALSE, hs[l], &err[l], NULL));
+    const PetscReal order = PetscLog2Real(err[2] / err[3]);
+    char            label[160];
+    PetscCall(PetscSNPrintf(label, sizeof label, "theta started by backward Euler: |observed order - 2| (finest pair, order %.3f; errors %.3e, %.3e)", (double)order, (double)err[2], (double)err[3]));
+    CHECK_LE(label, PetscAbsReal(order - 2), 0.15);
   }
   {
     /* BDF2 after a step of 0.1 s, then one of 0.3 s: ratio 3 */

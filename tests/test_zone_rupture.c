@@ -62,8 +62,8 @@ static PetscErrorCode FractionRule(FsiMesh mesh, FsiProblem prob, const PetscRea
   for (int k = 0; k < 200; k++) PetscCall(FsiHistoryPush(prob->history, mu_q, speed_q));
   PetscCall(FsiProblemCellFractions(prob, zp.mu_th, zp.v_th, frac, frac + nc, frac + 2 * nc));
   for (PetscInt c = 0; c < nc; c++) {
-    const PetscReal *a = &mesh->x[2 * mesh->cells[6 * c]], *b = &mesh->x[2 * mesh->cells[6 * c + 1]], *d = &mesh->x[2 * mesh->cells[6 * c + 2]];
-    const PetscReal  area = 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]));
+    const PetscReal *a = &mesh->x[FSI_DIM * mesh->cells[FSI_P2_NB * c]], *b = &mesh->x[FSI_DIM * mesh->cells[FSI_P2_NB * c + 1]], *d = &mesh->x[FSI_DIM * mesh->cells[FSI_P2_NB * c + 2]];
+    const PetscReal  area = 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1])); /* 2D */
     const PetscBool  in_mu = (PetscBool)(mu_bar[c] > zp.mu_th), in_v = (PetscBool)(speed_bar[c] < zp.v_th);
     if (PetscAbsReal(frac[c] - in_mu) > 1e-14 || PetscAbsReal(frac[nc + c] - in_v) > 1e-14 || PetscAbsReal(frac[2 * nc + c] - (in_mu && in_v)) > 1e-14) bad++;
     area_dmu += in_mu ? area : 0;
@@ -79,6 +79,12 @@ static PetscErrorCode FractionRule(FsiMesh mesh, FsiProblem prob, const PetscRea
   CHECK_LE("fraction rule: point measures of D_mu and of I against the cell unions' areas", PetscMax(PetscAbsReal(z.points_dmu - area_dmu) / area_dmu, PetscAbsReal(z.points_both - area_both) / area_both), 1e-13);
   PetscCall(FsiZoneDestroy(&z));
   /* (2) D_mu and D_v each hold 0.6 of every cell of the expected zone, their overlap 0.2 */
+  PetscReal expect_area = 0;
+  for (PetscInt c = 0; c < nc; c++)
+    if (expect[c]) {
+      const PetscReal *a = &mesh->x[FSI_DIM * mesh->cells[FSI_P2_NB * c]], *b = &mesh->x[FSI_DIM * mesh->cells[FSI_P2_NB * c + 1]], *d = &mesh->x[FSI_DIM * mesh->cells[FSI_P2_NB * c + 2]];
+      expect_area += 0.5 * PetscAbsReal((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1])); /* 2D */
+    }
   for (PetscInt c = 0; c < nc; c++) {
     frac[c] = frac[nc + c] = expect[c] ? 0.6 : 0.0;
     frac[2 * nc + c]       = expect[c] ? 0.2 : 0.0;
@@ -90,6 +96,7 @@ static PetscErrorCode FractionRule(FsiMesh mesh, FsiProblem prob, const PetscRea
     in_i += z.in_both[c];
   }
   CHECK_TRUE("fraction rule: cells 0.6 in D_mu and 0.6 in D_v but 0.2 in both belong to D_mu and D_v, not to I (empty zone)", in_sets > 0 && in_i == 0 && z.ncells == 0);
+  CHECK_LE("fraction rule: point measures of D_mu and I with shares 0.6 and 0.2 against 0.6 and 0.2 of the expected cells' area", PetscMax(PetscAbsReal(z.points_dmu - 0.6 * expect_area), PetscAbsReal(z.points_both - 0.2 * expect_area)) / expect_area, 1e-13);
   PetscCall(FsiZoneDestroy(&z));
   for (PetscInt c = 0; c < nc; c++) frac[2 * nc + c] = frac[c];
   PetscCall(FsiZoneDetect(mesh, prob->layout->roles, &(FsiZoneCellData){.mu_bar = mu_bar, .speed_bar = speed_bar, .frac_dmu = frac, .frac_dv = frac + nc, .frac_both = frac + 2 * nc}, &zp, &z));
@@ -326,7 +333,7 @@ static PetscErrorCode ProductionPath(void)
     PetscInt         nk;
     const PetscReal *xk;
     PetscCall(FsiRuptureCorners(r, &nk, &xk));
-    for (PetscInt k = 0; k < nk; k++) PetscPrintf(PETSC_COMM_WORLD, "     production path: corner (%.17g, %.17g)\n", (double)xk[2 * k], (double)xk[2 * k + 1]);
+    for (PetscInt k = 0; k < nk; k++) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     production path: corner (%.17g, %.17g)\n", (double)xk[FSI_DIM * k], (double)xk[FSI_DIM * k + 1]));
     /* gmsh places the mesh's vertices at x = 1.5, 2.5 to about 4e-12 */
     CHECK_TRUE("production path: two corners, where Gamma_1 (the sides) meets Gamma_2 (the bottom): (1.5, 0) and (2.5, 0) to 1e-10",
                nk == 2 && PetscAbsReal(xk[1]) + PetscAbsReal(xk[3]) < 1e-10 && PetscAbsReal(PetscMin(xk[0], xk[2]) - 1.5) < 1e-10 && PetscAbsReal(PetscMax(xk[0], xk[2]) - 2.5) < 1e-10);

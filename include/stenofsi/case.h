@@ -25,6 +25,7 @@ typedef struct {
   PetscBool    steady;
   char         time_scheme[32]; /* backward_euler, bdf2, theta (time.h) */
   PetscReal    time_theta;
+  PetscBool    time_start_at_rest; /* theta: the initial rate is zero, else a first backward Euler step */
   PetscInt     output_every;
   PetscInt     noutput_times;
   PetscReal    output_times[FSI_MAX_OUT_TIMES];

@@ -13,7 +13,8 @@
  *                   r^2 U^{n-1})/(1 + 2r), r = dt/(t^n - t^{n-1}) (second order);
  *   theta:          on the rate, shift = 1/(theta dt), U_ref = U^n + (1 - theta) dt U_t^n, the
  *                   rate U_t^n kept from the previous step (theta = 1/2: trapezoidal).
- * The multistep schemes start with a backward Euler step.  Every field sees the same U_t, so
+ * BDF2 starts with a backward Euler step; theta from a zero rate (a run at rest, the default)
+ * or with a backward Euler step (FsiTimeIntegratorSetStartAtRest(ti, PETSC_FALSE)).  Every field sees the same U_t, so
  * the mesh velocity xi_t is the scheme's own and the interface condition v = xi_t holds in it.
  * A coefficient lagged by one step (the modified Carreau law's viscosity, the partitioned
  * scheme's lagged convection and geometry) stays first order whatever the scheme. */
@@ -54,6 +55,7 @@ struct _n_FsiTimeIntegrator {
   Vec                     rate;                          /* U_t of the last accepted step (needs_rate) */
   PetscBool               rate_valid;
   PetscReal               theta;                         /* the theta scheme's */
+  PetscBool               start_at_rest;                 /* theta: the initial rate is zero */
   FsiTimeDerivative       derivative;                    /* of the step in progress */
 };
 
@@ -69,6 +71,8 @@ static inline PetscBool FsiTimeStepChanged(PetscReal dt_old, PetscReal dt_new)
 /* name: "steady", "backward_euler", "bdf2" or "theta" (the table in time.c) */
 PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTimeIntegrator *ti);
 PetscErrorCode FsiTimeIntegratorSetTheta(FsiTimeIntegrator ti, PetscReal theta);
+/* Set before FsiTimeIntegratorSetInitial. */
+PetscErrorCode FsiTimeIntegratorSetStartAtRest(FsiTimeIntegrator ti, PetscBool at_rest);
 const FsiTimeSchemeOps *FsiTimeIntegratorScheme(FsiTimeIntegrator ti);
 PetscErrorCode FsiTimeIntegratorDestroy(FsiTimeIntegrator *ti);
 PetscBool      FsiTimeIntegratorIsSteady(FsiTimeIntegrator ti);

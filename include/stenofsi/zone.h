@@ -51,8 +51,9 @@ typedef struct {
   const PetscReal *frac_dmu, *frac_dv, *frac_both;
 } FsiZoneCellData;
 
-/* The rule's name, for output */
+/* The rule's name, for output, and whether it reads the cells' fractions */
 const char *FsiZoneRuleName(const FsiZoneParams *p);
+PetscBool   FsiZoneRuleUsesFractions(const FsiZoneParams *p);
 
 typedef struct {
   PetscReal area, centroid[FSI_DIM], bbox[2 * FSI_DIM]; /* xmin, xmax, ymin, ymax (m) */

@@ -290,7 +290,7 @@ static PetscErrorCode ZoneSection(void *ctx, FsiJson *j)
   PetscCall(FsiJsonReal(j, "area_D_v", z->area_dv));
   PetscCall(FsiJsonReal(j, "area_D_mu_and_D_v", z->area_both));
   PetscCall(FsiJsonString(j, "rule", FsiZoneRuleName(&s->zp)));
-  if (s->zp.rule == 1) PetscCall(FsiJsonReal(j, "fraction", s->zp.fraction));
+  if (FsiZoneRuleUsesFractions(&s->zp)) PetscCall(FsiJsonReal(j, "fraction", s->zp.fraction));
   if (z->has_point_measures) {
     PetscCall(FsiJsonReal(j, "points_D_mu", z->points_dmu));
     PetscCall(FsiJsonReal(j, "points_D_v", z->points_dv));
@@ -344,6 +344,10 @@ PetscErrorCode FsiSolidificationCheckpoint(FsiSolidification s, FsiCheckpoint *c
   PetscCall(FsiCheckpointReals(ck, "zone_time", 1, &detect_time));
   s->solves = state[1];
   if (!state[0]) PetscFunctionReturn(0);
+  /* once detected, the zone is rebuilt on reading: by the rule that detected it */
+  PetscReal rule[2] = {(PetscReal)s->zp.rule, s->zp.fraction};
+  PetscCall(FsiCheckpointReals(ck, "zone_rule", 2, rule));
+  PetscCheck((PetscInt)rule[0] == s->zp.rule && rule[1] == s->zp.fraction, s->prob->comm, PETSC_ERR_USER_INPUT, "checkpoint %s holds a zone detected with -zone_rule %s -zone_fraction %g: restart it with the same", ck->path, FsiZoneRuleName(&(FsiZoneParams){.rule = (PetscInt)rule[0]}), (double)rule[1]);
   if (!ck->writing) PetscCall(PetscMalloc3(nc, &s->mu_bar_t0, nc, &s->speed_bar_t0, 3 * nc, &s->frac_t0));
   PetscCall(FsiCheckpointReals(ck, "zone_mu_bar_t0", nc, s->mu_bar_t0));
   PetscCall(FsiCheckpointReals(ck, "zone_speed_bar_t0", nc, s->speed_bar_t0));

@@ -15,7 +15,7 @@ static const FsiParamList ZoneParams = {10,
                                          {"-rupture_E", "Young's modulus of the solidified blood [Pa]", P(E), FSI_PARAM_REAL},
                                          {"-rupture_nu", "Poisson ratio of the solidified blood [-]", P(nu), FSI_PARAM_REAL},
                                          {"-zone_fraction", "the fraction rule's share of a cell's area that must lie in a set for the cell to belong to it [-]", P(fraction), FSI_PARAM_REAL},
-                                         {"-rupture_corner_distance", "sigma_max away from the corners: its maximum over the points of R_s at least this far from where Gamma_1 meets Gamma_2 [m]", P(corner_distance), FSI_PARAM_REAL}}};
+                                         {"-rupture_corner_distance", "sigma_max away from the corners: its maximum over the points of R_s at least this far from every corner (where Gamma_1 meets Gamma_2, and kinks of Gamma_2) [m]", P(corner_distance), FSI_PARAM_REAL}}};
 #undef P
 
 /* A detection rule: whether cell c belongs to D_mu, D_v and I = "both" (in[0..2]). */
@@ -46,9 +46,19 @@ static const FsiZoneRule FsiZoneRules[] = {
   {"fraction", PETSC_TRUE,  MemberFraction},
 };
 
+static PetscBool RuleValid(const FsiZoneParams *p)
+{
+  return (PetscBool)(p->rule >= 0 && p->rule < (PetscInt)PETSC_STATIC_ARRAY_LENGTH(FsiZoneRules));
+}
+
 const char *FsiZoneRuleName(const FsiZoneParams *p)
 {
-  return FsiZoneRules[p->rule].name;
+  return RuleValid(p) ? FsiZoneRules[p->rule].name : "(unknown)";
+}
+
+PetscBool FsiZoneRuleUsesFractions(const FsiZoneParams *p)
+{
+  return (PetscBool)(RuleValid(p) && FsiZoneRules[p->rule].needs_fractions);
 }
 
 PetscErrorCode FsiZoneParamsSetFromOptions(MPI_Comm comm, FsiZoneParams *p)
@@ -233,7 +243,7 @@ PetscErrorCode FsiZoneDetect(FsiMesh mesh, const PetscInt *roles, const FsiZoneC
   PetscInt      *comp;
 
   PetscFunctionBeginUser;
-  PetscCheck(p->rule >= 0 && p->rule < (PetscInt)PETSC_STATIC_ARRAY_LENGTH(FsiZoneRules), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "no zone rule %" PetscInt_FMT, p->rule);
+  PetscCheck(RuleValid(p), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "no zone rule %" PetscInt_FMT, p->rule);
   PetscCheck(!FsiZoneRules[p->rule].needs_fractions || (data->frac_dmu && data->frac_dv && data->frac_both), PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "the zone rule %s needs the cells' fractions", FsiZoneRules[p->rule].name);
   PetscCall(PetscMemzero(z, sizeof *z));
   PetscCall(PetscCalloc4(nc, &z->in_dmu, nc, &z->in_dv, nc, &z->in_both, nc, &z->in_zone));

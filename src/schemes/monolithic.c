@@ -54,8 +54,9 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
   PetscFunctionReturn(0);
 }
 
-/* The Newton scaling of the step: the Jacobian's row maxima when dt changes (inertia and
- * kinematic rows scale with it), the typical sizes at every step. */
+/* The Newton scaling of the step: the Jacobian's row maxima when the time scheme's shift
+ * changes (inertia and kinematic rows scale with it: with dt, and with BDF2's step ratio),
+ * the typical sizes at every step. */
 static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, PetscReal dt)
 {
   Monolithic *m    = (Monolithic *)s->data;
@@ -63,13 +64,14 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, PetscReal dt)
   PetscReal   size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  if (FsiTimeStepChanged(m->scaled_dt, dt)) {
+  const PetscReal key = m->solve.ctx.time->shift > 0 ? 1.0 / m->solve.ctx.time->shift : dt; /* backward Euler: dt */
+  if (FsiTimeStepChanged(m->scaled_dt, key)) {
     PetscBool admissible;
     PetscCall(FsiProblemResidual(prob, &m->solve.ctx, U, m->fscale, &admissible)); /* a check of the guess */
     PetscCheck(admissible, prob->comm, PETSC_ERR_NOT_CONVERGED, "the state at t = %g s is inadmissible", (double)(m->solve.ctx.time->t - dt));
     PetscCall(FsiProblemJacobian(prob, &m->solve.ctx, U, m->J));
     PetscCall(FsiProblemJacobianRowMax(prob, m->J, m->rowmax));
-    m->scaled_dt = dt;
+    m->scaled_dt = key;
   }
   PetscCall(FsiProblemTypicalSizes(prob, U_old, m->solve.ctx.time->t, size));
   PetscCall(FsiProblemNewtonScaling(prob, m->rowmax, size, m->uscale, m->fscale));

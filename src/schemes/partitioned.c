@@ -185,10 +185,12 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, const FsiTimeDerivati
   PetscReal                size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  if (FsiTimeStepChanged(m->scaled_dt, td->dt)) {
+  /* keyed on the shift (backward Euler: dt; BDF2: also the step ratio) */
+  const PetscReal key = td->shift > 0 ? 1.0 / td->shift : td->dt;
+  if (FsiTimeStepChanged(m->scaled_dt, key)) {
     PetscCall(FsiProblemJacobian(prob, &all, U, m->J_full));
     PetscCall(FsiProblemJacobianRowMax(prob, m->J_full, m->rowmax));
-    m->scaled_dt = td->dt;
+    m->scaled_dt = key;
   }
   PetscCall(FsiProblemTypicalSizes(prob, U_old, td->t, size));
   PetscCall(FsiProblemNewtonScaling(prob, m->rowmax, size, m->uscale, m->fscale));

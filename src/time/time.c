@@ -45,8 +45,8 @@ static PetscErrorCode BDF2Reference(FsiTimeIntegrator ti, PetscReal dt, PetscRea
  * 1/(theta dt), U_ref = U^n + (1 - theta) dt U_t^n; U_t^n is the rate the previous step's
  * residual saw.  theta = 1/2: the trapezoidal rule (Crank-Nicolson), second order, no
  * numerical damping; theta = 1/2 + dt: damped, first order in theory, close to second.  The
- * initial rate is zero (a run starts at rest); without a rate (none set) a step is backward
- * Euler. */
+ * initial rate is zero for a run at rest (the default), else the first step is backward
+ * Euler (an impulsive start: the trapezoidal rule would carry a wrong initial rate undamped). */
 static PetscErrorCode ThetaReference(FsiTimeIntegrator ti, PetscReal dt, PetscReal *shift, Vec U_ref)
 {
   PetscFunctionBeginUser;
@@ -80,8 +80,9 @@ PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTi
     PetscCall(PetscFree(ti));
     SETERRQ(layout->comm, PETSC_ERR_USER_INPUT, "unknown time scheme %s (available: backward_euler, bdf2, theta; steady)", name);
   }
-  ti->layout = layout;
-  ti->theta  = 0.5;
+  ti->layout        = layout;
+  ti->theta         = 0.5;
+  ti->start_at_rest = PETSC_TRUE;
   if (ti->ops->needs_rate) PetscCall(FsiLayoutCreateGlobalVector(layout, &ti->rate));
   for (PetscInt k = 0; k < ti->ops->nhistory; k++) PetscCall(FsiLayoutCreateGlobalVector(layout, &ti->history[k]));
   if (ti->ops->order > 0) {
@@ -115,12 +116,19 @@ PetscErrorCode FsiTimeIntegratorSetInitial(FsiTimeIntegrator ti, Vec U0, PetscRe
   PetscCall(VecCopy(U0, ti->history[0]));
   ti->t[0]      = t0;
   ti->naccepted = 1;
-  /* the runs start at rest: the initial rate is zero (inflow waveforms with a zero derivative
-   * at t = 0, the paper's sin^2 and the cosine ramp, are consistent with it) */
+  /* starting at rest (the default), the initial rate is zero: exact for data with a zero
+   * derivative at t0 (the paper's sin^2 inflow); otherwise the first step is backward Euler */
   if (ti->rate) {
     PetscCall(VecZeroEntries(ti->rate));
-    ti->rate_valid = PETSC_TRUE;
+    ti->rate_valid = ti->start_at_rest;
   }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiTimeIntegratorSetStartAtRest(FsiTimeIntegrator ti, PetscBool at_rest)
+{
+  PetscFunctionBeginUser;
+  ti->start_at_rest = at_rest;
   PetscFunctionReturn(0);
 }
 
