@@ -9,7 +9,7 @@ finest pair, log2(d_2 / d_3), must be at least the scheme's less 0.25 for every 
 their median within 0.25 of it: backward Euler 1, BDF2 2, theta = 1/2 (trapezoidal) 2 (a
 speed |v| is not smooth where v crosses 0: B, in the slow corner, drifts first, either way).  Exact Newton and a tight
 tolerance (-newton_rtol 1e-11) keep the solver's error below the differences (1e-7 of the
-series' scale at the finest pair).
+series' scale at the finest pair).  Then BDF2 on a moving mesh (below), and the restarts.
 usage: test_time_order.py STENOFSI CASE_DIR WORK_DIR"""
 import csv
 import math
@@ -56,6 +56,41 @@ for scheme, expected in EXPECTED.items():
     median = sorted(orders.values())[len(orders) // 2]
     check('%s: observed order on the finest pair at least %g - 0.25 for every series (lowest: %s, %.3f)' % (scheme, expected, low, orders[low]), orders[low] >= expected - 0.25)
     check('%s: the median observed order within 0.25 of %g (%.3f)' % (scheme, expected, median), abs(median - expected) <= 0.25)
+
+# BDF2 on a moving mesh: the paper geometry with its wall at 1e-2 of the paper's stiffness
+# (cases/paper_soft_wall.opts with C0, C1, C2 = 1.1e4, 1e4, 1.1e4 Pa: the wall moves 0.6 um,
+# the mesh with it), t in [0, 0.1] s, dt = 0.01 ... 0.00125 s.  The differences are taken at
+# t >= 0.05 s: the first instant, 0.01 s, is one backward Euler step into the coarsest run
+# but several BDF2 steps into the finer ones, and its difference does not scale like the
+# scheme's (measured 8.7e-6, 7.4e-7 m/s in the speed at A).  Every series, the displacements
+# (ux, uy at A, B, C) among them, at least order 2 - 0.25 on the finest pair, the median
+# within 0.25 of 2 (measured 1.85 to 2.12).
+MOVING_DTS = (0.01, 0.005, 0.0025, 0.00125)
+moving = []
+for dt in MOVING_DTS:
+    out = os.path.join(work, 'time_order_moving_%g' % dt)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [exe, os.path.join(case_dir, 'paper_soft_wall.opts'), '-mesh_size_factor', '2', '-solid_C0', '1.1e4', '-solid_C1', '1e4', '-solid_C2', '1.1e4', '-t_final', '0.1', '-dt', str(dt),
+           '-time_scheme', 'bdf2', '-output_dir', out, '-output_every', '0', '-output_times', '0.1', '-quiet', '-newton_max_setup_calls', '1', '-newton_rtol', '1e-11']
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode:
+        check('bdf2 on a moving mesh, dt = %g: the run completes' % dt, False, r.stderr.strip()[-300:])
+        break
+    rows = [x for x in csv.DictReader(open(os.path.join(out, 'series.csv'))) if x.get('accepted', '1') == '1']
+    moving.append({round(float(x['t']), 9): x for x in rows})
+    shutil.rmtree(out, ignore_errors=True)
+if len(moving) == len(MOVING_DTS):
+    times = [t for t in moving[0] if t >= 0.05 - 1e-9]
+    cols = [c for c in moving[0][times[-1]] if c.endswith(('_speed', '_pressure', '_ux', '_uy'))]
+    orders = {}
+    for col in cols:
+        d = [max(abs(float(moving[k][t][col]) - float(moving[k + 1][t][col])) for t in times) for k in range(len(MOVING_DTS) - 1)]
+        orders[col] = math.log2(d[-2] / d[-1]) if d[-1] > 0 else float('inf')
+        print('     bdf2 moving   %-12s differences %s  orders %s' % (col, ' '.join('%.2e' % x for x in d), ' '.join('%.2f' % math.log2(d[k] / d[k + 1]) for k in range(len(d) - 1))))
+    low = min(orders, key=orders.get)
+    median = sorted(orders.values())[len(orders) // 2]
+    check('bdf2 on a moving mesh: observed order on the finest pair at least 1.75 for every series (lowest: %s, %.3f)' % (low, orders[low]), orders[low] >= 1.75)
+    check('bdf2 on a moving mesh: the median observed order within 0.25 of 2 (%.3f)' % median, abs(median - 2) <= 0.25)
 
 # the multistep schemes' extra history (U^{n-1}; the last rate) is in the checkpoint: a run
 # restarted from step 5 is bitwise equal to one never stopped
