@@ -51,8 +51,8 @@ PetscErrorCode FsiRunCreate(MPI_Comm comm, const char *case_file, FsiRun *run_ou
   PetscCall(FsiTimeIntegratorCreate(run->prob->layout, run->c.steady ? "steady" : run->c.time_scheme, &run->ti));
   PetscCall(FsiTimeIntegratorSetTheta(run->ti, run->c.time_theta));
   PetscCall(FsiTimeIntegratorSetStartAtRest(run->ti, run->c.time_start_at_rest));
-  /* a cut step grows back by -dt_growth: BDF2's step ratio, which must stay below 1 + sqrt 2 */
-  PetscCheck(strcmp(FsiTimeIntegratorScheme(run->ti)->name, "bdf2") || run->sc.dt_growth < 1 + PETSC_SQRT2, comm, PETSC_ERR_USER_INPUT, "-dt_growth %g reaches 1 + sqrt 2, where -time_scheme bdf2 is unstable: choose a smaller growth", (double)run->sc.dt_growth);
+  /* a cut step grows back by -dt_growth: the largest step ratio a run meets */
+  PetscCheck(run->sc.dt_growth < FsiTimeIntegratorScheme(run->ti)->max_step_ratio, comm, PETSC_ERR_USER_INPUT, "-dt_growth %g reaches %g, where -time_scheme %s is unstable: choose a smaller growth", (double)run->sc.dt_growth, (double)FsiTimeIntegratorScheme(run->ti)->max_step_ratio, FsiTimeIntegratorScheme(run->ti)->name);
   /* measured (tests/test_time_order.py's notes): with a quasi-static wall the displacement is
    * an algebraic unknown whose rate, the mesh velocity, the trapezoidal rule does not damp;
    * the pressure then does not converge in dt (differences of successive halvings 1.5e-2,

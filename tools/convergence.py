@@ -23,6 +23,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -224,7 +225,6 @@ def corner_profile(d, t_want=3.25, foot=(0.016, 0.0)):
     pvd = os.path.join(d, 'rupture.pvd')
     if not os.path.exists(pvd):
         return None
-    import re
     sets = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', open(pvd).read())
     if not sets:
         return None

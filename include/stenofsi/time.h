@@ -42,6 +42,7 @@ typedef struct {
   PetscInt    order;    /* of accuracy */
   PetscInt    nhistory; /* accepted states kept (U^n, U^{n-1}, ...) */
   PetscBool   needs_rate; /* keeps the last step's U_t */
+  PetscReal   max_step_ratio; /* dt_new / dt_old must stay below this (zero-stability) */
   /* the step's shift and U_ref (NULL: no time derivative) from the history, dt the step */
   PetscErrorCode (*reference)(FsiTimeIntegrator, PetscReal dt, PetscReal *shift, Vec U_ref);
 } FsiTimeSchemeOps;
@@ -66,6 +67,13 @@ struct _n_FsiTimeIntegrator {
 static inline PetscBool FsiTimeStepChanged(PetscReal dt_old, PetscReal dt_new)
 {
   return (PetscBool)(PetscAbsReal(dt_new - dt_old) > 1e-9 * PetscAbsReal(dt_new));
+}
+
+/* What the Newton scaling's Jacobian row maxima depend on: 1/shift (dt for backward Euler;
+ * BDF2's also changes with the step ratio), dt without a time derivative. */
+static inline PetscReal FsiTimeScalingKey(const FsiTimeDerivative *td)
+{
+  return td->shift > 0 ? 1.0 / td->shift : td->dt;
 }
 
 /* name: "steady", "backward_euler", "bdf2" or "theta" (the table in time.c) */

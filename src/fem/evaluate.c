@@ -116,6 +116,24 @@ PetscErrorCode FsiProblemAcceptStep(FsiProblem prob, Vec U)
   PetscFunctionReturn(0);
 }
 
+/* The quadrature weights (w_q |det J|) of fluid cell c, if this rank owns it (*owned); the
+ * history's point of weight q is c * nq + q. */
+static PetscErrorCode FluidCellWeights(FsiProblem prob, PetscInt c, PetscReal w[], PetscBool *owned)
+{
+  PetscReal xe[FSI_P2_NB][FSI_DIM];
+
+  PetscFunctionBeginUser;
+  *owned = OwnedFluidCell(prob, c);
+  if (!*owned) PetscFunctionReturn(0);
+  FsiMeshCellCoordinates(prob->mesh, c, xe);
+  for (PetscInt q = 0; q < prob->tab.q.n; q++) {
+    FsiPointBasis pb;
+    PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+    w[q] = pb.wdet;
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiProblemCellAverages(FsiProblem prob, PetscReal *mu_bar, PetscReal *speed_bar, PetscReal *space_mu, PetscReal *space_mu_bar)
 {
   const PetscInt nq      = prob->tab.q.n;
@@ -124,18 +142,17 @@ PetscErrorCode FsiProblemCellAverages(FsiProblem prob, PetscReal *mu_bar, PetscR
 
   PetscFunctionBeginUser;
   for (PetscInt c = 0; c < mesh->ncells; c++) {
-    PetscReal xe[FSI_P2_NB][FSI_DIM], area = 0;
+    PetscReal w[FSI_MAX_QP], area = 0;
+    PetscBool owned;
     mu_bar[c] = speed_bar[c] = 0;
-    if (!OwnedFluidCell(prob, c)) continue;
-    FsiMeshCellCoordinates(mesh, c, xe);
+    PetscCall(FluidCellWeights(prob, c, w, &owned));
+    if (!owned) continue;
     for (PetscInt q = 0; q < nq; q++) {
-      FsiPointBasis  pb;
       const PetscInt i = c * nq + q;
-      PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
-      area += pb.wdet;
-      mu_bar[c] += pb.wdet * FsiHistoryMeanViscosity(prob->history, i);
-      speed_bar[c] += pb.wdet * FsiHistoryMeanSpeed(prob->history, i);
-      sums[1] += pb.wdet * prob->history->recent[i * prob->history->window + prob->history->head];
+      area += w[q];
+      mu_bar[c] += w[q] * FsiHistoryMeanViscosity(prob->history, i);
+      speed_bar[c] += w[q] * FsiHistoryMeanSpeed(prob->history, i);
+      sums[1] += w[q] * prob->history->recent[i * prob->history->window + prob->history->head];
     }
     sums[0] += area;
     sums[2] += mu_bar[c];
@@ -157,19 +174,18 @@ PetscErrorCode FsiProblemCellFractions(FsiProblem prob, PetscReal mu_th, PetscRe
 
   PetscFunctionBeginUser;
   for (PetscInt c = 0; c < mesh->ncells; c++) {
-    PetscReal xe[FSI_P2_NB][FSI_DIM], area = 0;
+    PetscReal w[FSI_MAX_QP], area = 0;
+    PetscBool owned;
     frac_dmu[c] = frac_dv[c] = frac_both[c] = 0;
-    if (!OwnedFluidCell(prob, c)) continue;
-    FsiMeshCellCoordinates(mesh, c, xe);
+    PetscCall(FluidCellWeights(prob, c, w, &owned));
+    if (!owned) continue;
     for (PetscInt q = 0; q < nq; q++) {
-      FsiPointBasis   pb;
-      const PetscInt  i = c * nq + q;
-      PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+      const PetscInt  i     = c * nq + q;
       const PetscBool in_mu = (PetscBool)(FsiHistoryMeanViscosity(prob->history, i) > mu_th), in_v = (PetscBool)(FsiHistoryMeanSpeed(prob->history, i) < v_th);
-      area += pb.wdet;
-      frac_dmu[c] += in_mu ? pb.wdet : 0;
-      frac_dv[c] += in_v ? pb.wdet : 0;
-      frac_both[c] += (in_mu && in_v) ? pb.wdet : 0;
+      area += w[q];
+      frac_dmu[c] += in_mu ? w[q] : 0;
+      frac_dv[c] += in_v ? w[q] : 0;
+      frac_both[c] += (in_mu && in_v) ? w[q] : 0;
     }
     frac_dmu[c] /= area;
     frac_dv[c] /= area;

@@ -229,7 +229,7 @@ static PetscErrorCode ZoneComponents(const FsiZone *z, FsiJson *j)
   PetscFunctionReturn(0);
 }
 
-/* the corners where Gamma_1 meets Gamma_2 (reference coordinates, rank 0's rupture solver) */
+/* the clot's corners: where Gamma_1 meets Gamma_2, and the kinks of Gamma_2 (reference coordinates, rank 0's rupture solver) */
 static PetscErrorCode CornersJson(FsiSolidification s, FsiJson *j)
 {
   PetscInt         n = 0;

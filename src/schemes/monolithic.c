@@ -64,7 +64,7 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, PetscReal dt)
   PetscReal   size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  const PetscReal key = m->solve.ctx.time->shift > 0 ? 1.0 / m->solve.ctx.time->shift : dt; /* backward Euler: dt */
+  const PetscReal key = FsiTimeScalingKey(m->solve.ctx.time);
   if (FsiTimeStepChanged(m->scaled_dt, key)) {
     PetscBool admissible;
     PetscCall(FsiProblemResidual(prob, &m->solve.ctx, U, m->fscale, &admissible)); /* a check of the guess */

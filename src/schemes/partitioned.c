@@ -185,8 +185,7 @@ static PetscErrorCode Scale(FsiScheme s, Vec U_old, Vec U, const FsiTimeDerivati
   PetscReal                size[FSI_NFIELDS];
 
   PetscFunctionBeginUser;
-  /* keyed on the shift (backward Euler: dt; BDF2: also the step ratio) */
-  const PetscReal key = td->shift > 0 ? 1.0 / td->shift : td->dt;
+  const PetscReal key = FsiTimeScalingKey(td);
   if (FsiTimeStepChanged(m->scaled_dt, key)) {
     PetscCall(FsiProblemJacobian(prob, &all, U, m->J_full));
     PetscCall(FsiProblemJacobianRowMax(prob, m->J_full, m->rowmax));

@@ -33,7 +33,7 @@ static PetscErrorCode BDF2Reference(FsiTimeIntegrator ti, PetscReal dt, PetscRea
     PetscFunctionReturn(0);
   }
   const PetscReal r = dt / (ti->t[0] - ti->t[1]);
-  PetscCheck(r < 1 + PETSC_SQRT2, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "BDF2: the step ratio %g is at or above 1 + sqrt 2, where the scheme is unstable: lower -dt_growth", (double)r);
+  PetscCheck(r < ti->ops->max_step_ratio, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "BDF2: the step ratio %g is at or above 1 + sqrt 2, where the scheme is unstable: lower -dt_growth", (double)r);
   *shift = (1 + 2 * r) / ((1 + r) * dt);
   PetscCall(VecCopy(ti->history[1], U_ref));
   PetscCall(VecAXPBY(U_ref, PetscSqr(1 + r) / (1 + 2 * r), -r * r / (1 + 2 * r), ti->history[0]));
@@ -59,10 +59,10 @@ static PetscErrorCode ThetaReference(FsiTimeIntegrator ti, PetscReal dt, PetscRe
   PetscFunctionReturn(0);
 }
 
-static const FsiTimeSchemeOps        steady         = {"steady", "no time derivative: one solve at -t_final", 0, 1, PETSC_FALSE, SteadyReference};
-static const FsiTimeSchemeOps        backward_euler = {"backward_euler", "backward Euler, U_t = (U - U^n)/dt (first order)", 1, 1, PETSC_FALSE, BackwardEulerReference};
-static const FsiTimeSchemeOps        bdf2           = {"bdf2", "BDF2 with variable steps (second order; the first step backward Euler)", 2, 2, PETSC_FALSE, BDF2Reference};
-static const FsiTimeSchemeOps        theta          = {"theta", "theta method on the rate, -time_theta (0.5: trapezoidal, second order; the first step backward Euler)", 2, 1, PETSC_TRUE, ThetaReference};
+static const FsiTimeSchemeOps        steady         = {"steady", "no time derivative: one solve at -t_final", 0, 1, PETSC_FALSE, PETSC_INFINITY, SteadyReference};
+static const FsiTimeSchemeOps        backward_euler = {"backward_euler", "backward Euler, U_t = (U - U^n)/dt (first order)", 1, 1, PETSC_FALSE, PETSC_INFINITY, BackwardEulerReference};
+static const FsiTimeSchemeOps        bdf2           = {"bdf2", "BDF2 with variable steps (second order; the first step backward Euler)", 2, 2, PETSC_FALSE, 1 + PETSC_SQRT2, BDF2Reference};
+static const FsiTimeSchemeOps        theta          = {"theta", "theta method on the rate, -time_theta (0.5: trapezoidal, second order; the first step backward Euler)", 2, 1, PETSC_TRUE, PETSC_INFINITY, ThetaReference};
 static const FsiTimeSchemeOps *const schemes[]      = {&steady, &backward_euler, &bdf2, &theta, NULL};
 
 PetscErrorCode FsiTimeIntegratorCreate(FsiLayout layout, const char *name, FsiTimeIntegrator *out)
