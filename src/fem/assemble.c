@@ -4,6 +4,22 @@
 #include <stenofsi/cells.h>
 #include <stenofsi/tensor2.h>
 
+/* -log_view's events of the assembly: residuals, their row magnitudes, Jacobians. */
+static PetscLogEvent EventResidual, EventMagnitude, EventJacobian;
+
+static PetscErrorCode RegisterEvents(void)
+{
+  static PetscBool registered = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  if (registered) PetscFunctionReturn(0);
+  PetscCall(PetscLogEventRegister("FsiResidual", 0, &EventResidual));
+  PetscCall(PetscLogEventRegister("FsiResidualMagn", 0, &EventMagnitude));
+  PetscCall(PetscLogEventRegister("FsiJacobian", 0, &EventJacobian));
+  registered = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 FsiAssemblyContext FsiProblemFullContext(FsiProblem prob, const FsiTimeDerivative *td)
 {
   FsiAssemblyContext ctx = {FSI_MASK_ALL, {prob->viscosity_lagged, PETSC_FALSE, PETSC_FALSE}, NULL, td};
@@ -175,6 +191,8 @@ static PetscErrorCode AssembleResidual(FsiProblem prob, const FsiAssemblyContext
   PetscLogDouble t0, t1;
 
   PetscFunctionBeginUser;
+  PetscCall(RegisterEvents());
+  PetscCall(PetscLogEventBegin(mode == FSI_CONTRACT_MAGNITUDE ? EventMagnitude : EventResidual, 0, 0, 0, 0));
   PetscCall(PetscTime(&t0));
   PetscCall(VecSetOption(F, VEC_IGNORE_NEGATIVE_INDICES, PETSC_TRUE));
   PetscCall(VecZeroEntries(F));
@@ -194,6 +212,7 @@ static PetscErrorCode AssembleResidual(FsiProblem prob, const FsiAssemblyContext
   if (bad) prob->last_inadmissible_cell = bad > 0 ? bad - 1 : -2;
   PetscCall(PetscTime(&t1));
   prob->timers.assembly += t1 - t0;
+  PetscCall(PetscLogEventEnd(mode == FSI_CONTRACT_MAGNITUDE ? EventMagnitude : EventResidual, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
@@ -276,6 +295,8 @@ PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx
   PetscLogDouble t0, t1;
 
   PetscFunctionBeginUser;
+  PetscCall(RegisterEvents());
+  PetscCall(PetscLogEventBegin(EventJacobian, 0, 0, 0, 0));
   PetscCall(PetscTime(&t0));
   PetscCall(PetscMalloc1(FSI_MAX_SLOTS * FSI_MAX_SLOTS, &Ke));
   if (prob->coo_position) {
@@ -304,6 +325,7 @@ PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx
   else PetscCall(MatSetValuesCOO(J, sink.val, INSERT_VALUES));
   PetscCall(PetscTime(&t1));
   prob->timers.assembly += t1 - t0;
+  PetscCall(PetscLogEventEnd(EventJacobian, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
