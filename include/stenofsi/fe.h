@@ -33,13 +33,13 @@
  * evaluation on a gathered state full arrays in global numbering (full = PETSC_TRUE).
  * NULL arrays are absent fields. */
 typedef struct {
-  const PetscScalar *u;             /* the state */
-  const PetscScalar *u_reference;   /* U_ref of U_t = shift (U - U_ref) (time.h); NULL: no time derivative */
-  PetscReal          shift;         /* the shift a = dU_t/dU */
+  const PetscScalar *u;              /* the state */
+  const PetscScalar *u_reference;    /* U_ref of U_t = shift (U - U_ref) (time.h); NULL: no time derivative */
+  PetscReal          shift;          /* the shift a = dU_t/dU */
   const PetscScalar *rate_reference; /* U_t,ref of U_tt = shift (U_t - U_t,ref) (time.h); NULL: no second derivative */
-  const PetscScalar *geometry;      /* given: xi slots, the fluid's geometry (partitioned) */
-  const PetscScalar *mesh_velocity; /* given: xi slots, the mesh velocity (partitioned) */
-  const PetscScalar *convection;    /* given: v slots, the convecting velocity (partitioned) */
+  const PetscScalar *geometry;       /* given: xi slots, the fluid's geometry (partitioned) */
+  const PetscScalar *mesh_velocity;  /* given: xi slots, the mesh velocity (partitioned) */
+  const PetscScalar *convection;     /* given: v slots, the convecting velocity (partitioned) */
   PetscBool          full;
 } FsiCellSource;
 
@@ -80,8 +80,37 @@ PetscBool FsiBasisAtQuadrature(const FsiTabulation *tab, PetscInt q, const Petsc
 /* At reference point xi (weight 1: wdet is the Jacobian determinant). */
 PetscBool FsiBasisAtPoint(const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_DIM], FsiPointBasis *pb);
 
-void      FsiInterpolateVector(const FsiPointBasis *pb, const PetscReal val[FSI_P2_NB][FSI_DIM], PetscReal u[FSI_DIM], PetscReal grad[FSI_DIM][FSI_DIM]);
-PetscReal FsiInterpolateScalar(const FsiPointBasis *pb, const PetscReal val[FSI_P1_NB]);
+/* The value and gradient of a P2 vector field at a point.  Inline: the residual calls it a
+ * few times at every quadrature point, and the fixed trip counts then unroll. */
+static inline void FsiInterpolateVector(const FsiPointBasis *pb, const PetscReal val[FSI_P2_NB][FSI_DIM], PetscReal u[FSI_DIM], PetscReal grad[FSI_DIM][FSI_DIM])
+{
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    PetscReal ui = 0, gi[FSI_DIM] = {0};
+    for (PetscInt a = 0; a < FSI_P2_NB; a++) {
+      ui += pb->N2[a] * val[a][i];
+      for (PetscInt j = 0; j < FSI_DIM; j++) gi[j] += val[a][i] * pb->dN2x[a][j];
+    }
+    u[i] = ui;
+    for (PetscInt j = 0; j < FSI_DIM; j++) grad[i][j] = gi[j];
+  }
+}
+
+/* The value only (a time derivative, a given velocity, a position). */
+static inline void FsiInterpolateVectorValue(const FsiPointBasis *pb, const PetscReal val[FSI_P2_NB][FSI_DIM], PetscReal u[FSI_DIM])
+{
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    PetscReal ui = 0;
+    for (PetscInt a = 0; a < FSI_P2_NB; a++) ui += pb->N2[a] * val[a][i];
+    u[i] = ui;
+  }
+}
+
+static inline PetscReal FsiInterpolateScalar(const FsiPointBasis *pb, const PetscReal val[FSI_P1_NB])
+{
+  PetscReal s = 0;
+  for (PetscInt i = 0; i < FSI_P1_NB; i++) s += pb->N1[i] * val[i];
+  return s;
+}
 
 /* A point of local edge e of a cell with node coordinates xe, at parameter s in [0, 1]:
  * reference coordinates, position, unit outward normal (cells are counter-clockwise) and
@@ -129,6 +158,43 @@ static inline void FsiContractScalar(FsiContractMode mode, PetscReal w, PetscRea
     for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += PetscAbsReal(w * fq * pb->N1[i]);
   else
     for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += w * fq * pb->N1[i];
+}
+
+/* The integrands of a cell's trial slots at one point, as structure of arrays: slot s's
+ * (df0, df1, dfq) is f0[c][s], f1[c][d][s], fq[s].  The contractions below then run over the
+ * slots in contiguous memory, one row of the element matrix at a time. */
+typedef struct {
+  PetscReal f0[FSI_DIM][FSI_MAX_SLOTS], f1[FSI_DIM][FSI_DIM][FSI_MAX_SLOTS], fq[FSI_MAX_SLOTS];
+} FsiSlotIntegrands;
+
+/* The element-matrix rows of the P2 vector tests: Ke[(FSI_DIM a + c) FSI_MAX_SLOTS + s] +=
+ * w (f0[c][s] N_a + f1[c][d][s] dN_a/dX_d) for s in [s0, s1); Ke at the block's first row;
+ * with_f0 false: f0 is not read. */
+static inline void FsiContractVectorRows(PetscReal w, const FsiSlotIntegrands *R, PetscBool with_f0, PetscInt s0, PetscInt s1, const FsiPointBasis *pb, PetscReal *restrict Ke)
+{
+  for (PetscInt a = 0; a < FSI_P2_NB; a++) {
+    PetscReal wd[FSI_DIM];
+    for (PetscInt d = 0; d < FSI_DIM; d++) wd[d] = w * pb->dN2x[a][d];
+    const PetscReal wN = with_f0 ? w * pb->N2[a] : 0;
+    for (PetscInt c = 0; c < FSI_DIM; c++) {
+      PetscReal *restrict row = Ke + (FSI_DIM * a + c) * FSI_MAX_SLOTS;
+      for (PetscInt s = s0; s < s1; s++) {
+        PetscReal sum = with_f0 ? wN * R->f0[c][s] : 0;
+        for (PetscInt d = 0; d < FSI_DIM; d++) sum += wd[d] * R->f1[c][d][s];
+        row[s] += sum;
+      }
+    }
+  }
+}
+
+/* The rows of the P1 scalar tests: Ke[i FSI_MAX_SLOTS + s] += w fq[s] N_i for s in [s0, s1). */
+static inline void FsiContractScalarRows(PetscReal w, const FsiSlotIntegrands *R, PetscInt s0, PetscInt s1, const FsiPointBasis *pb, PetscReal *restrict Ke)
+{
+  for (PetscInt i = 0; i < FSI_P1_NB; i++) {
+    const PetscReal wN      = w * pb->N1[i];
+    PetscReal *restrict row = Ke + i * FSI_MAX_SLOTS;
+    for (PetscInt s = s0; s < s1; s++) row[s] += wN * R->fq[s];
+  }
 }
 
 #endif

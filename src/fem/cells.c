@@ -4,19 +4,17 @@
 
 PetscErrorCode FsiCellFluidPoint(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscReal mu_given, const FsiPointBasis *pb, FsiFluidPoint *pt)
 {
-  PetscReal unused[FSI_DIM][FSI_DIM];
-
   PetscFunctionBeginUser;
   PetscCall(PetscMemzero(pt, sizeof *pt));
   /* only what the kernel variant reads */
   FsiInterpolateVector(pb, cell->v, pt->v, pt->grad_v);
-  if (cell->has_time) FsiInterpolateVector(pb, cell->v_t, pt->v_t, unused);
+  if (cell->has_time) FsiInterpolateVectorValue(pb, cell->v_t, pt->v_t);
   if (cell->has_xi) {
     FsiInterpolateVector(pb, cell->geometry_given ? cell->xi_geo : cell->xi, pt->xi, pt->grad_xi);
-    if (cell->has_time && !cell->mesh_velocity_given) FsiInterpolateVector(pb, cell->xi_t, pt->xi_t, unused);
+    if (cell->has_time && !cell->mesh_velocity_given) FsiInterpolateVectorValue(pb, cell->xi_t, pt->xi_t);
   }
-  if (cell->mesh_velocity_given) FsiInterpolateVector(pb, cell->w, pt->w_given, unused);
-  if (cell->convection_given) FsiInterpolateVector(pb, cell->v_conv, pt->v_conv, unused);
+  if (cell->mesh_velocity_given) FsiInterpolateVectorValue(pb, cell->w, pt->w_given);
+  if (cell->convection_given) FsiInterpolateVectorValue(pb, cell->v_conv, pt->v_conv);
   pt->p        = FsiInterpolateScalar(pb, cell->p);
   pt->mu_given = mu_given;
   if (prob->body_force) {
@@ -60,60 +58,130 @@ static PetscErrorCode FluidPointResidual(FsiProblem prob, const FsiAssemblyConte
   PetscFunctionReturn(0);
 }
 
-/* The direction of a trial slot of a fluid cell at basis pb. */
-static void FluidDirection(const FsiPointBasis *pb, PetscInt s, FsiFluidDirection *d)
+/* The fluid kernel's response (df0, df1, dfq) to one direction. */
+typedef struct {
+  PetscReal f0[FSI_DIM], f1[FSI_DIM][FSI_DIM], fq;
+} FluidResponse;
+
+/* The kernel's linearisation at a point as its responses to the unit perturbations of each
+ * field's value and gradient (PETSc's pointwise Jacobians g0..g3).  The linearisation is
+ * linear in the direction, so a trial function's response is a combination of these
+ * (FluidTrialIntegrand): 13 kernel calls a point instead of one per slot (27). */
+typedef struct {
+  FluidResponse v_value[FSI_DIM], v_grad[FSI_DIM][FSI_DIM], p, xi_value[FSI_DIM], xi_grad[FSI_DIM][FSI_DIM];
+} FluidTangent;
+
+static void FluidUnitResponse(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, FluidResponse *r)
 {
-  PetscMemzero(d, sizeof *d);
-  if (s < FSI_FLUID_P_SLOT) {
-    const PetscInt b = s / FSI_DIM, c = s % FSI_DIM;
-    d->only = FSI_FLUID_DIR_V;
-    d->v[c] = pb->N2[b];
-    for (PetscInt j = 0; j < FSI_DIM; j++) d->grad_v[c][j] = pb->dN2x[b][j];
-  } else if (s < FSI_FLUID_XI_SLOT) {
-    d->only = FSI_FLUID_DIR_P;
-    d->p    = pb->N1[s - FSI_FLUID_P_SLOT];
-  } else {
-    const PetscInt b = (s - FSI_FLUID_XI_SLOT) / FSI_DIM, c = (s - FSI_FLUID_XI_SLOT) % FSI_DIM;
-    d->only  = FSI_FLUID_DIR_XI;
-    d->xi[c] = pb->N2[b];
-    for (PetscInt j = 0; j < FSI_DIM; j++) d->grad_xi[c][j] = pb->dN2x[b][j];
+  FsiFluidLinearized(&prob->fluid, &ctx->variant, shift, pt, st, d, r->f0, r->f1, &r->fq);
+}
+
+static void FluidTangentAt(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool xi_trials, FluidTangent *T)
+{
+  for (PetscInt c = 0; c < FSI_DIM; c++) {
+    FsiFluidDirection d = {.only = FSI_FLUID_DIR_V};
+    d.v[c]              = 1;
+    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &T->v_value[c]);
+    for (PetscInt j = 0; j < FSI_DIM; j++) {
+      FsiFluidDirection g = {.only = FSI_FLUID_DIR_V};
+      g.grad_v[c][j]      = 1;
+      FluidUnitResponse(prob, ctx, shift, pt, st, &g, &T->v_grad[c][j]);
+    }
   }
+  {
+    const FsiFluidDirection d = {.p = 1, .only = FSI_FLUID_DIR_P};
+    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &T->p);
+  }
+  if (!xi_trials) return;
+  for (PetscInt c = 0; c < FSI_DIM; c++) {
+    FsiFluidDirection d = {.only = FSI_FLUID_DIR_XI};
+    d.xi[c]             = 1;
+    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &T->xi_value[c]);
+    for (PetscInt j = 0; j < FSI_DIM; j++) {
+      FsiFluidDirection g = {.only = FSI_FLUID_DIR_XI};
+      g.grad_xi[c][j]     = 1;
+      FluidUnitResponse(prob, ctx, shift, pt, st, &g, &T->xi_grad[c][j]);
+    }
+  }
+}
+
+/* The integrand of the trial function of a vector field's component c at a node with basis
+ * value N and gradient dN, into slot s: N value[c] + sum_j dN_j grad[c][j]. */
+static void FluidTrialIntegrand(const FluidResponse value[FSI_DIM], const FluidResponse grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
+{
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    PetscReal f0 = N * value[c].f0[i];
+    for (PetscInt j = 0; j < FSI_DIM; j++) f0 += dN[j] * grad[c][j].f0[i];
+    R->f0[i][s] = f0;
+    for (PetscInt k = 0; k < FSI_DIM; k++) {
+      PetscReal f1 = N * value[c].f1[i][k];
+      for (PetscInt j = 0; j < FSI_DIM; j++) f1 += dN[j] * grad[c][j].f1[i][k];
+      R->f1[i][k][s] = f1;
+    }
+  }
+  PetscReal fq = N * value[c].fq;
+  for (PetscInt j = 0; j < FSI_DIM; j++) fq += dN[j] * grad[c][j].fq;
+  R->fq[s] = fq;
 }
 
 static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscInt q, const FsiPointBasis *pb, PetscReal *Ke, PetscBool *ok)
 {
-  const PetscBool xi_trials = (PetscBool)(cell->has_xi && !cell->geometry_given);
-  FsiFluidPoint   pt;
-  FsiFluidState   st;
+  const PetscBool   xi_trials = (PetscBool)(cell->has_xi && !cell->geometry_given);
+  const PetscInt    ns        = PetscMin(cell->nslots, xi_trials ? FSI_MAX_SLOTS : FSI_FLUID_XI_SLOT);
+  FsiFluidPoint     pt;
+  FsiFluidState     st;
+  FluidTangent      T;
+  FsiSlotIntegrands R;
 
   PetscFunctionBeginUser;
   PetscCall(FsiCellFluidPoint(prob, ctx, cell, LaggedViscosity(prob, cell, q), pb, &pt));
   *ok = FsiFluidSetup(&prob->fluid, &ctx->variant, &pt, &st);
   if (!*ok) PetscFunctionReturn(0);
-  for (PetscInt s = 0; s < cell->nslots; s++) {
-    FsiFluidDirection d;
-    PetscReal         df0[FSI_DIM], df1[FSI_DIM][FSI_DIM], dfq;
-    if (s >= FSI_FLUID_XI_SLOT && !xi_trials) break;
-    FluidDirection(pb, s, &d);
-    FsiFluidLinearized(&prob->fluid, &ctx->variant, cell->shift, &pt, &st, &d, df0, df1, &dfq);
-    FsiContractVector(FSI_CONTRACT_RESIDUAL, pb->wdet, df0, (const PetscReal(*)[FSI_DIM])df1, pb, Ke + s, FSI_MAX_SLOTS);
-    FsiContractScalar(FSI_CONTRACT_RESIDUAL, pb->wdet, dfq, pb, Ke + FSI_FLUID_P_SLOT * FSI_MAX_SLOTS + s, FSI_MAX_SLOTS);
+  FluidTangentAt(prob, ctx, cell->shift, &pt, &st, xi_trials, &T);
+  for (PetscInt b = 0; b < FSI_P2_NB; b++)
+    for (PetscInt c = 0; c < FSI_DIM; c++) FluidTrialIntegrand(T.v_value, (const FluidResponse(*)[FSI_DIM])T.v_grad, pb->N2[b], pb->dN2x[b], c, FSI_DIM * b + c, &R);
+  for (PetscInt i = 0; i < FSI_P1_NB; i++) {
+    const PetscReal N = pb->N1[i];
+    const PetscInt  s = FSI_FLUID_P_SLOT + i;
+    for (PetscInt k = 0; k < FSI_DIM; k++) {
+      R.f0[k][s] = N * T.p.f0[k];
+      for (PetscInt j = 0; j < FSI_DIM; j++) R.f1[k][j][s] = N * T.p.f1[k][j];
+    }
+    R.fq[s] = N * T.p.fq;
   }
+  if (ns > FSI_FLUID_XI_SLOT)
+    for (PetscInt b = 0; b < FSI_P2_NB; b++)
+      for (PetscInt c = 0; c < FSI_DIM; c++) FluidTrialIntegrand(T.xi_value, (const FluidResponse(*)[FSI_DIM])T.xi_grad, pb->N2[b], pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
+  FsiContractVectorRows(pb->wdet, &R, PETSC_TRUE, 0, ns, pb, Ke);
+  FsiContractScalarRows(pb->wdet, &R, 0, ns, pb, Ke + FSI_FLUID_P_SLOT * FSI_MAX_SLOTS);
   PetscFunctionReturn(0);
 }
 
+/* The ALE rows' Jacobian at a point: the extension's responses to the unit gradients
+ * e_c (x) e_j, combined per trial function as sum_j dN_b,j (its value does not enter). */
 static void AleJacobian(FsiProblem prob, const FsiCell *cell, const FsiPointBasis *pb, PetscReal *Ke)
 {
-  PetscReal u[FSI_DIM], H[FSI_DIM][FSI_DIM];
+  PetscReal         u[FSI_DIM], H[FSI_DIM][FSI_DIM], A[FSI_DIM][FSI_DIM][FSI_DIM][FSI_DIM];
+  FsiSlotIntegrands R;
+
   FsiInterpolateVector(pb, cell->xi, u, H);
-  for (PetscInt b = 0; b < FSI_P2_NB; b++)
-    for (PetscInt c2 = 0; c2 < FSI_DIM; c2++) {
-      PetscReal dH[FSI_DIM][FSI_DIM] = {{0}}, df1[FSI_DIM][FSI_DIM];
-      for (PetscInt j = 0; j < FSI_DIM; j++) dH[c2][j] = pb->dN2x[b][j];
-      FsiAleLinearized(&prob->ale, prob->ale_cell_factor[cell->cell], (const PetscReal(*)[FSI_DIM])H, (const PetscReal(*)[FSI_DIM])dH, df1);
-      const PetscInt s = FSI_FLUID_XI_SLOT + FSI_DIM * b + c2;
-      FsiContractVector(FSI_CONTRACT_RESIDUAL, pb->wdet, NULL, (const PetscReal(*)[FSI_DIM])df1, pb, Ke + FSI_FLUID_XI_SLOT * FSI_MAX_SLOTS + s, FSI_MAX_SLOTS);
+  for (PetscInt c = 0; c < FSI_DIM; c++)
+    for (PetscInt j = 0; j < FSI_DIM; j++) {
+      PetscReal dH[FSI_DIM][FSI_DIM] = {{0}};
+      dH[c][j]                       = 1;
+      FsiAleLinearized(&prob->ale, prob->ale_cell_factor[cell->cell], (const PetscReal(*)[FSI_DIM])H, (const PetscReal(*)[FSI_DIM])dH, A[c][j]);
     }
+  for (PetscInt b = 0; b < FSI_P2_NB; b++)
+    for (PetscInt c = 0; c < FSI_DIM; c++) {
+      const PetscInt s = FSI_FLUID_XI_SLOT + FSI_DIM * b + c;
+      for (PetscInt i = 0; i < FSI_DIM; i++)
+        for (PetscInt k = 0; k < FSI_DIM; k++) {
+          PetscReal f1 = 0;
+          for (PetscInt j = 0; j < FSI_DIM; j++) f1 += pb->dN2x[b][j] * A[c][j][i][k];
+          R.f1[i][k][s] = f1;
+        }
+    }
+  FsiContractVectorRows(pb->wdet, &R, PETSC_FALSE, FSI_FLUID_XI_SLOT, FSI_MAX_SLOTS, pb, Ke + FSI_FLUID_XI_SLOT * FSI_MAX_SLOTS);
 }
 
 /* A fluid cell's Jacobian at one quadrature point (the same blocks as its residual). */
@@ -141,11 +209,11 @@ static PetscErrorCode FluidCellIntegrals(FsiProblem prob, const FsiAssemblyConte
 
 static void SolidPoint(const FsiPointBasis *pb, const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiSolidPoint *pt)
 {
-  PetscReal u[FSI_DIM], unused[FSI_DIM][FSI_DIM];
+  PetscReal u[FSI_DIM];
   FsiInterpolateVector(pb, xi, u, pt->grad_xi);
   pt->p = q ? FsiInterpolateScalar(pb, q) : 0;
   pt->t = t;
-  if (xi_tt) FsiInterpolateVector(pb, xi_tt, pt->xi_tt, unused);
+  if (xi_tt) FsiInterpolateVectorValue(pb, xi_tt, pt->xi_tt);
   else
     for (PetscInt i = 0; i < FSI_DIM; i++) pt->xi_tt[i] = 0;
 }
@@ -170,21 +238,49 @@ PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *ta
   const PetscInt  nslots = q ? FSI_SOLID_P_SLOT + FSI_P1_NB : FSI_VEC_SLOTS;
   const PetscReal mass   = FsiSolidMassCoefficient(par, mass_shift);
   for (PetscInt k = 0; k < tab->q.n; k++) {
-    FsiPointBasis pb;
-    FsiSolidPoint pt;
+    FsiPointBasis     pb;
+    FsiSolidPoint     pt;
+    FsiSlotIntegrands R;
+    /* the law's linearisation, linear in the direction: its responses to the unit gradients
+     * e_c (x) e_j (A) and to a unit pressure (Ap), combined per trial function */
+    PetscReal A[FSI_DIM][FSI_DIM][FSI_DIM][FSI_DIM], Aq[FSI_DIM][FSI_DIM], Ap[FSI_DIM][FSI_DIM], Apq;
     if (!FsiBasisAtQuadrature(tab, k, xe, &pb)) return PETSC_FALSE;
     SolidPoint(&pb, xi, q, NULL, 0, &pt);
-    for (PetscInt s = 0; s < nslots; s++) {
-      FsiSolidPoint d = {{{0}}, 0, {0}, 0};
-      PetscReal     df0[FSI_DIM] = {0}, df1[FSI_DIM][FSI_DIM], dfq;
-      if (s < FSI_SOLID_P_SLOT) {
-        for (PetscInt j = 0; j < FSI_DIM; j++) d.grad_xi[s % FSI_DIM][j] = pb.dN2x[s / FSI_DIM][j];
-        df0[s % FSI_DIM] = mass * pb.N2[s / FSI_DIM]; /* rho_s shift^2 phi: the inertia */
-      } else d.p = pb.N1[s - FSI_SOLID_P_SLOT];
-      FsiSolidLinearized(par, &pt, &d, df1, &dfq);
-      FsiContractVector(FSI_CONTRACT_RESIDUAL, pb.wdet, mass != 0 ? df0 : NULL, (const PetscReal(*)[FSI_DIM])df1, &pb, Ke + s, FSI_MAX_SLOTS);
-      if (q) FsiContractScalar(FSI_CONTRACT_RESIDUAL, pb.wdet, dfq, &pb, Ke + FSI_SOLID_P_SLOT * FSI_MAX_SLOTS + s, FSI_MAX_SLOTS);
+    for (PetscInt c = 0; c < FSI_DIM; c++)
+      for (PetscInt j = 0; j < FSI_DIM; j++) {
+        FsiSolidPoint d = {{{0}}, 0, {0}, 0};
+        d.grad_xi[c][j] = 1;
+        FsiSolidLinearized(par, &pt, &d, A[c][j], &Aq[c][j]);
+      }
+    if (q) {
+      const FsiSolidPoint d = {{{0}}, 1, {0}, 0};
+      FsiSolidLinearized(par, &pt, &d, Ap, &Apq);
     }
+    for (PetscInt b = 0; b < FSI_P2_NB; b++)
+      for (PetscInt c = 0; c < FSI_DIM; c++) {
+        const PetscInt s = FSI_DIM * b + c;
+        for (PetscInt i = 0; i < FSI_DIM; i++) {
+          R.f0[i][s] = i == c ? mass * pb.N2[b] : 0; /* rho_s shift^2 phi: the inertia */
+          for (PetscInt l = 0; l < FSI_DIM; l++) {
+            PetscReal f1 = 0;
+            for (PetscInt j = 0; j < FSI_DIM; j++) f1 += pb.dN2x[b][j] * A[c][j][i][l];
+            R.f1[i][l][s] = f1;
+          }
+        }
+        PetscReal fq = 0;
+        for (PetscInt j = 0; j < FSI_DIM; j++) fq += pb.dN2x[b][j] * Aq[c][j];
+        R.fq[s] = fq;
+      }
+    for (PetscInt m = 0; m < FSI_P1_NB && q; m++) {
+      const PetscInt s = FSI_SOLID_P_SLOT + m;
+      for (PetscInt i = 0; i < FSI_DIM; i++) {
+        R.f0[i][s] = 0;
+        for (PetscInt l = 0; l < FSI_DIM; l++) R.f1[i][l][s] = pb.N1[m] * Ap[i][l];
+      }
+      R.fq[s] = pb.N1[m] * Apq;
+    }
+    FsiContractVectorRows(pb.wdet, &R, mass != 0 ? PETSC_TRUE : PETSC_FALSE, 0, nslots, &pb, Ke);
+    if (q) FsiContractScalarRows(pb.wdet, &R, 0, nslots, &pb, Ke + FSI_SOLID_P_SLOT * FSI_MAX_SLOTS);
   }
   return PETSC_TRUE;
 }

@@ -307,10 +307,10 @@ static void WallCellEnergies(const FsiSolidParams *par, const FsiTabulation *tab
   for (PetscInt q = 0; q < tab->q.n; q++) {
     FsiPointBasis pb;
     FsiSolidPoint pt = rest;
-    PetscReal     xi[FSI_DIM], v[FSI_DIM], unused[FSI_DIM][FSI_DIM];
+    PetscReal     xi[FSI_DIM], v[FSI_DIM];
     if (!FsiBasisAtQuadrature(tab, q, cell->X, &pb)) continue;
     FsiInterpolateVector(&pb, cell->xi, xi, pt.grad_xi);
-    FsiInterpolateVector(&pb, cell->xi_t, v, unused);
+    FsiInterpolateVectorValue(&pb, cell->xi_t, v);
     if (cell->has_phs) pt.p = FsiInterpolateScalar(&pb, cell->phs);
     e[0] += pb.wdet * 0.5 * par->rho * Dot(v, v);
     e[1] += pb.wdet * (FsiSolidEnergy(par, &pt) - W0);

@@ -146,26 +146,6 @@ PetscBool FsiBasisAtPoint(const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscRea
   return PETSC_TRUE;
 }
 
-void FsiInterpolateVector(const FsiPointBasis *pb, const PetscReal val[FSI_P2_NB][FSI_DIM], PetscReal u[FSI_DIM], PetscReal grad[FSI_DIM][FSI_DIM])
-{
-  for (PetscInt i = 0; i < FSI_DIM; i++) {
-    u[i] = 0;
-    for (PetscInt j = 0; j < FSI_DIM; j++) grad[i][j] = 0;
-  }
-  for (PetscInt a = 0; a < FSI_P2_NB; a++)
-    for (PetscInt i = 0; i < FSI_DIM; i++) {
-      u[i] += pb->N2[a] * val[a][i];
-      for (PetscInt j = 0; j < FSI_DIM; j++) grad[i][j] += val[a][i] * pb->dN2x[a][j];
-    }
-}
-
-PetscReal FsiInterpolateScalar(const FsiPointBasis *pb, const PetscReal val[FSI_P1_NB])
-{
-  PetscReal s = 0;
-  for (PetscInt i = 0; i < FSI_P1_NB; i++) s += pb->N1[i] * val[i];
-  return s;
-}
-
 void FsiFacetPointAt(const PetscReal xe[FSI_P2_NB][FSI_DIM], PetscInt e, PetscReal s, FsiFacetPoint *fp)
 {
   PetscReal dxi[FSI_DIM], N[FSI_P2_NB], dN[FSI_P2_NB][FSI_DIM], T[FSI_DIM] = {0};

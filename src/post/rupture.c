@@ -265,10 +265,10 @@ static PetscErrorCode AssembleCells(FsiRupture r, const PetscScalar *u)
       for (PetscInt j = 0; j < ZONE_SLOTS; j++) Kz[i * ZONE_SLOTS + j] = Ke[i * FSI_MAX_SLOTS + j];
     for (PetscInt q = 0; q < tab->q.n && r->body_force; q++) {
       const PetscReal f1[FSI_DIM][FSI_DIM] = {{0}};
-      PetscReal       x[FSI_DIM], f[FSI_DIM], unused[FSI_DIM][FSI_DIM];
+      PetscReal       x[FSI_DIM], f[FSI_DIM];
       FsiPointBasis   pb;
       FsiBasisAtQuadrature(tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb);
-      FsiInterpolateVector(&pb, (const PetscReal(*)[FSI_DIM])xe, x, unused);
+      FsiInterpolateVectorValue(&pb, (const PetscReal(*)[FSI_DIM])xe, x);
       PetscCall(r->body_force(r->ctx, x, f));
       FsiContractVector(FSI_CONTRACT_RESIDUAL, pb.wdet, f, f1, &pb, bf, 1);
     }
@@ -519,9 +519,9 @@ PetscErrorCode FsiRuptureErrors(FsiRupture r, PetscErrorCode (*exact)(void *, co
       for (PetscInt i = 0; i < FSI_DIM; i++) un[a][i] = PetscRealPart(sol[dofs[FSI_DIM * a + i]]);
     for (PetscInt q = 0; q < tab.q.n; q++) {
       FsiPointBasis pb;
-      PetscReal     x[FSI_DIM], ue[FSI_DIM], ge[FSI_DIM][FSI_DIM], uh[FSI_DIM], gh[FSI_DIM][FSI_DIM], unused[FSI_DIM][FSI_DIM];
+      PetscReal     x[FSI_DIM], ue[FSI_DIM], ge[FSI_DIM][FSI_DIM], uh[FSI_DIM], gh[FSI_DIM][FSI_DIM];
       FsiBasisAtQuadrature(&tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb);
-      FsiInterpolateVector(&pb, (const PetscReal(*)[FSI_DIM])xe, x, unused);
+      FsiInterpolateVectorValue(&pb, (const PetscReal(*)[FSI_DIM])xe, x);
       FsiInterpolateVector(&pb, (const PetscReal(*)[FSI_DIM])un, uh, gh);
       PetscCall(exact(ctx, x, ue, ge));
       for (PetscInt i = 0; i < FSI_DIM; i++) {
