@@ -2,7 +2,7 @@ project('stenofsi', 'c',
   version : '0.1.0',
   license : 'BSD-2-Clause',
   meson_version : '>= 1.0',
-  default_options : ['c_std=gnu11', 'warning_level=2', 'buildtype=debugoptimized', 'b_ndebug=if-release'])
+  default_options : ['c_std=gnu11', 'warning_level=2', 'optimization=3', 'debug=true', 'b_ndebug=if-release'])
 
 cc = meson.get_compiler('c')
 

@@ -207,25 +207,32 @@ void FsiEdgeNodes(PetscInt e, PetscInt nodes[FSI_EDGE_NB])
 
 void FsiElementMap(const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal dN[FSI_P2_NB][FSI_DIM], PetscReal Jac[FSI_DIM][FSI_DIM], PetscReal *detJ, PetscReal invJ[FSI_DIM][FSI_DIM])
 {
-  Jac[0][0] = Jac[0][1] = Jac[1][0] = Jac[1][1] = 0; /* 2D */
+  /* summed in a local: stores through Jac could alias xe and dN, and would be made at
+   * every term */
+  PetscReal A[FSI_DIM][FSI_DIM] = {{0}};
   for (PetscInt a = 0; a < FSI_P2_NB; a++)
     for (PetscInt i = 0; i < FSI_DIM; i++)
-      for (PetscInt j = 0; j < FSI_DIM; j++) Jac[i][j] += xe[a][i] * dN[a][j];
+      for (PetscInt j = 0; j < FSI_DIM; j++) A[i][j] += xe[a][i] * dN[a][j];
+  for (PetscInt i = 0; i < FSI_DIM; i++)
+    for (PetscInt j = 0; j < FSI_DIM; j++) Jac[i][j] = A[i][j];
   /* 2D: the determinant and inverse of a 2x2 Jacobian */
-  const PetscReal det = Jac[0][0] * Jac[1][1] - Jac[0][1] * Jac[1][0];
+  const PetscReal det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
   *detJ               = det;
   if (invJ) {
-    invJ[0][0] = Jac[1][1] / det;
-    invJ[0][1] = -Jac[0][1] / det;
-    invJ[1][0] = -Jac[1][0] / det;
-    invJ[1][1] = Jac[0][0] / det;
+    invJ[0][0] = A[1][1] / det;
+    invJ[0][1] = -A[0][1] / det;
+    invJ[1][0] = -A[1][0] / det;
+    invJ[1][1] = A[0][0] / det;
   }
 }
 
 void FsiElementGradients(PetscInt nb, const PetscReal dN[][FSI_DIM], const PetscReal invJ[FSI_DIM][FSI_DIM], PetscReal dNx[][FSI_DIM])
 {
+  PetscReal K[FSI_DIM][FSI_DIM]; /* a local copy: dNx's stores could alias invJ */
+  for (PetscInt i = 0; i < FSI_DIM; i++)
+    for (PetscInt j = 0; j < FSI_DIM; j++) K[i][j] = invJ[i][j];
   for (PetscInt a = 0; a < nb; a++)
-    for (PetscInt d = 0; d < FSI_DIM; d++) dNx[a][d] = dN[a][0] * invJ[0][d] + dN[a][1] * invJ[1][d]; /* 2D: sum over j written out */
+    for (PetscInt d = 0; d < FSI_DIM; d++) dNx[a][d] = dN[a][0] * K[0][d] + dN[a][1] * K[1][d]; /* 2D: sum over j written out */
 }
 
 void FsiElementPoint(const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_DIM], PetscReal X[FSI_DIM])

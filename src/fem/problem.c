@@ -73,7 +73,7 @@ static PetscErrorCode BoundaryData(FsiProblem prob, const char *name, FsiBoundar
 
 PetscErrorCode FsiProblemSetBoundaryValue(FsiProblem prob, const char *boundary, FsiDirichletFn fn, void *ctx)
 {
-  FsiBoundaryData *d;
+  FsiBoundaryData *d = NULL; /* set by BoundaryData, or it fails */
 
   PetscFunctionBeginUser;
   PetscCall(BoundaryData(prob, boundary, &d));
@@ -84,7 +84,7 @@ PetscErrorCode FsiProblemSetBoundaryValue(FsiProblem prob, const char *boundary,
 
 PetscErrorCode FsiProblemSetBoundaryTraction(FsiProblem prob, const char *boundary, FsiTractionFn fn, void *ctx)
 {
-  FsiBoundaryData *d;
+  FsiBoundaryData *d = NULL; /* set by BoundaryData, or it fails */
 
   PetscFunctionBeginUser;
   PetscCall(BoundaryData(prob, boundary, &d));
@@ -108,7 +108,7 @@ static PetscErrorCode CheckBoundaryData(FsiProblem prob)
     }
   PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "no value function for boundary %s", prob->mesh->boundaries[missing].name);
   for (PetscInt k = 0; k < L->ntraction; k++) {
-    FsiBoundaryData *d;
+    FsiBoundaryData *d = NULL; /* set by BoundaryData, or it fails */
     PetscCall(BoundaryData(prob, L->traction_name[k], &d));
     PetscCheck(d->traction, prob->comm, PETSC_ERR_ARG_WRONGSTATE, "no traction function for boundary %s", L->traction_name[k]);
   }
