@@ -90,6 +90,7 @@ bad_input('missing case file', [os.path.join(cases, 'no_such_case.opts')], 'no_s
 bad_input('negative time step', [rigid, '-dt', '-0.01'], '-dt')
 bad_input('the block linear solver without a moving mesh', [rigid, '-newton_linear_solver', 'block'], '-newton_linear_solver block')
 bad_input('a whole-Jacobian MUMPS option with the block solver', [paper, '-mesh_size_factor', '2', '-newton_mat_mumps_icntl_7', '2'], '-newton_fieldsplit_flow_wall_mat_mumps_icntl_7')
+bad_input('another preconditioner over the block solver', [paper, '-mesh_size_factor', '2', '-newton_pc_type', 'lu'], '-newton_pc_type lu')
 bad_input('a misspelled block of the block solver', [paper, '-mesh_size_factor', '2', '-newton_fieldsplit_mseh_pc_type', 'lu'], '-newton_fieldsplit_mseh_pc_type')
 bad_input('t_final before the start time', [rigid, '-t_final', '0'], '-t_final')
 bad_input('dt_min above dt', [rigid, '-dt_min', '1'], '-dt_min')

@@ -254,6 +254,16 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
   PetscCall(PCFieldSplitSetType(pc, PC_COMPOSITE_MULTIPLICATIVE));
   for (PetscInt b = 0; b < 2; b++) PetscCall(PCFieldSplitSetIS(pc, nt->block_name[b], nt->block_is[b]));
   PetscCall(KSPSetFromOptions(nt->ksp));
+  { /* the field split is what block means: another preconditioner from the options would
+     * replace it, and its factorization (PETSc's own LU: no pivoting) would fail later */
+    PetscBool split;
+    PCType    type;
+    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCFIELDSPLIT, &split));
+    PetscCall(PCGetType(pc, &type));
+    PetscCheck(split, nt->comm, PETSC_ERR_USER_INPUT,
+               "-%s_pc_type %s would replace -%s_linear_solver block's field split: choose -%s_linear_solver direct or gmres, or give the blocks their options (-%s_fieldsplit_%s_pc_type, -%s_fieldsplit_%s_pc_type)", nt->name, type, nt->name,
+               nt->name, nt->name, nt->block_name[0], nt->name, nt->block_name[1]);
+  }
   PetscFunctionReturn(0);
 }
 
