@@ -76,33 +76,30 @@ static void FluidUnitResponse(FsiProblem prob, const FsiAssemblyContext *ctx, Pe
   FsiFluidLinearized(&prob->fluid, &ctx->variant, shift, pt, st, d, r->f0, r->f1, &r->fq);
 }
 
-static void FluidTangentAt(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool xi_trials, FluidTangent *T)
+/* The responses to the unit values e_c and unit gradients e_c (x) e_j of one vector field,
+ * the velocity or the mesh displacement (field). */
+static void FluidVectorResponses(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, FsiFluidDirectionKind field, FluidResponse value[FSI_DIM], FluidResponse grad[FSI_DIM][FSI_DIM])
 {
   for (PetscInt c = 0; c < FSI_DIM; c++) {
-    FsiFluidDirection d = {.only = FSI_FLUID_DIR_V};
-    d.v[c]              = 1;
-    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &T->v_value[c]);
+    FsiFluidDirection d = {.only = field};
+    if (field == FSI_FLUID_DIR_V) d.v[c] = 1;
+    else d.xi[c] = 1;
+    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &value[c]);
     for (PetscInt j = 0; j < FSI_DIM; j++) {
-      FsiFluidDirection g = {.only = FSI_FLUID_DIR_V};
-      g.grad_v[c][j]      = 1;
-      FluidUnitResponse(prob, ctx, shift, pt, st, &g, &T->v_grad[c][j]);
+      FsiFluidDirection g = {.only = field};
+      if (field == FSI_FLUID_DIR_V) g.grad_v[c][j] = 1;
+      else g.grad_xi[c][j] = 1;
+      FluidUnitResponse(prob, ctx, shift, pt, st, &g, &grad[c][j]);
     }
   }
-  {
-    const FsiFluidDirection d = {.p = 1, .only = FSI_FLUID_DIR_P};
-    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &T->p);
-  }
-  if (!xi_trials) return;
-  for (PetscInt c = 0; c < FSI_DIM; c++) {
-    FsiFluidDirection d = {.only = FSI_FLUID_DIR_XI};
-    d.xi[c]             = 1;
-    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &T->xi_value[c]);
-    for (PetscInt j = 0; j < FSI_DIM; j++) {
-      FsiFluidDirection g = {.only = FSI_FLUID_DIR_XI};
-      g.grad_xi[c][j]     = 1;
-      FluidUnitResponse(prob, ctx, shift, pt, st, &g, &T->xi_grad[c][j]);
-    }
-  }
+}
+
+static void FluidTangentAt(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool xi_trials, FluidTangent *T)
+{
+  const FsiFluidDirection dp = {.p = 1, .only = FSI_FLUID_DIR_P};
+  FluidVectorResponses(prob, ctx, shift, pt, st, FSI_FLUID_DIR_V, T->v_value, T->v_grad);
+  FluidUnitResponse(prob, ctx, shift, pt, st, &dp, &T->p);
+  if (xi_trials) FluidVectorResponses(prob, ctx, shift, pt, st, FSI_FLUID_DIR_XI, T->xi_value, T->xi_grad);
 }
 
 /* The integrand of the trial function of a vector field's component c at a node with basis
