@@ -129,7 +129,7 @@ typedef enum {
 
 /* out[stride (FSI_DIM a + c)] += w (f0_c N_a + f1_cd dN_a/dX_d) for the P2 vector tests
  * (f0 may be NULL); stride 1 for a residual, FSI_MAX_SLOTS for a column of a row-major
- * element matrix. */
+ * element matrix (the cell Jacobians contract by rows instead: FsiContractVectorRows). */
 static inline void FsiContractVector(FsiContractMode mode, PetscReal w, const PetscReal f0[FSI_DIM], const PetscReal f1[FSI_DIM][FSI_DIM], const FsiPointBasis *pb, PetscReal *restrict out, PetscInt stride)
 {
   if (mode == FSI_CONTRACT_MAGNITUDE) {
@@ -141,9 +141,9 @@ static inline void FsiContractVector(FsiContractMode mode, PetscReal w, const Pe
       }
     return;
   }
-  /* The hot loop of every Jacobian column: inline, so that a NULL f0 and the stride fold
-   * away, and out restrict, so that its stores do not force f1 and the basis to be reloaded;
-   * the terms summed in the magnitude loop's order (f0 N first). */
+  /* Inline, so that a NULL f0 and the stride fold away, and out restrict, so that its
+   * stores do not force f1 and the basis to be reloaded; the terms summed in the magnitude
+   * loop's order (f0 N first). */
   for (PetscInt a = 0; a < FSI_P2_NB; a++)
     for (PetscInt c = 0; c < FSI_DIM; c++) {
       PetscReal sum = f0 ? f0[c] * pb->N2[a] : 0;
