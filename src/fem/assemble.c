@@ -361,6 +361,17 @@ static PetscErrorCode COOOffsets(FsiProblem prob)
   PetscFunctionReturn(0);
 }
 
+/* An element-matrix entry that is zero in every context, left out of the pattern: the mesh
+ * extension's rows of a fluid cell do not depend on its velocity or pressure (ale.h), so
+ * their v and p columns are empty -- a fifth of the whole matrix's entries on the paper
+ * case, which MUMPS, the products and the block extraction would otherwise carry.  The
+ * transposed entries (the flow's shape derivatives) stay, so the symmetrised pattern that
+ * orders the factorization is unchanged. */
+static PetscBool StructurallyZero(const FsiCell *cell, PetscInt test, PetscInt trial)
+{
+  return (PetscBool)(cell->kind == FSI_REGION_FLUID && test >= FSI_FLUID_XI_SLOT && trial < FSI_FLUID_XI_SLOT);
+}
+
 static PetscErrorCode COOIndices(FsiProblem prob, PetscInt *coo_i, PetscInt *coo_j)
 {
   const FsiLayout     L   = prob->layout;
@@ -374,8 +385,9 @@ static PetscErrorCode COOIndices(FsiProblem prob, PetscInt *coo_i, PetscInt *coo
     const PetscCount off = prob->coo_cell_offset[c];
     for (PetscInt r = 0; r < cell.nslots; r++)
       for (PetscInt q = 0; q < cell.nslots; q++) {
-        coo_i[off + r * cell.nslots + q] = cell.rows[r];
-        coo_j[off + r * cell.nslots + q] = cell.cols[q];
+        const PetscBool zero             = StructurallyZero(&cell, r, q);
+        coo_i[off + r * cell.nslots + q] = zero ? -1 : cell.rows[r];
+        coo_j[off + r * cell.nslots + q] = zero ? -1 : cell.cols[q];
       }
   }
   for (PetscInt k = 0; k < L->nstrong; k++) {
