@@ -25,6 +25,9 @@ test('jacobian_fd', test_jacobian, args : ['-data_dir', meson.current_source_dir
 test('paper_rigid', python, args : [files('test_paper_rigid.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
 test('cli', python, args : [files('test_cli.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 300, depends : stenofsi_exe)
 test('mpi_rigid', python, args : [files('test_mpi.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe, is_parallel : false)
+# the paper case on its moving mesh with the block solver: the probes' viscosity and stress read
+# per-point coefficients of cells another rank owns
+test('mpi_paper', python, args : [files('test_mpi.py'), stenofsi_exe, meson.project_source_root() / 'cases', meson.current_build_dir(), 'paper.opts', '-t_final', '0.05'], suite : 'integration', env : test_env, timeout : 600, depends : stenofsi_exe, is_parallel : false)
 
 test_wall = executable('test_wall', 'test_wall.c', dependencies : stenofsi_dep)
 test('wall', test_wall, args : ['-data_dir', meson.current_source_dir()], suite : 'verification', env : test_env, timeout : 600)

@@ -34,7 +34,7 @@ for a, b in zip(series[1], series[2]):
         failures += 1
         print('FAIL step %s: Newton iterations %s (1 rank) vs %s (2 ranks)' % (a['step'], a['newton_iterations'], b['newton_iterations']))
     for k in a:
-        if k.endswith(('_speed', '_pressure', '_viscosity', '_fx', '_fy', '_ux', '_uy', 'flux', 'max_speed', 'max_displacement')) and a[k]:
+        if k.endswith(('_speed', '_pressure', '_viscosity', '_max_shear_stress', '_fx', '_fy', '_ux', '_uy', 'flux', 'max_speed', 'max_displacement')) and a[k]:
             x, y = float(a[k]), float(b[k])
             scale = max(abs(x), 1e-30)
             worst = max(worst, abs(x - y) / scale if abs(x) > 1e-12 else abs(x - y))

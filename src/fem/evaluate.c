@@ -73,6 +73,27 @@ PetscErrorCode FsiProblemLaggedViscosityAt(FsiProblem prob, PetscInt cell, Petsc
   PetscFunctionReturn(0);
 }
 
+/* Post-processing (probes, snapshots) runs on rank 0 and reads any cell: rank 0 gets the
+ * per-point coefficients of the fluid cells other ranks own and update.  Every rank keeps
+ * its own cells' values; the entries of other ranks' cells elsewhere are never read. */
+static PetscErrorCode PointCoefficientsToRoot(FsiProblem prob, PetscReal *arr)
+{
+  const PetscInt nq = prob->tab.q.n, n = prob->mesh->ncells * nq;
+  PetscMPIInt    size, rank;
+  PetscReal     *own;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(prob->comm, &size));
+  if (size == 1) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(prob->comm, &rank));
+  PetscCall(PetscMalloc1(n, &own));
+  for (PetscInt c = 0; c < prob->mesh->ncells; c++)
+    for (PetscInt q = 0; q < nq; q++) own[c * nq + q] = OwnedFluidCell(prob, c) ? arr[c * nq + q] : 0; /* each entry from its one owner */
+  PetscCallMPI(MPI_Reduce(own, rank == 0 ? arr : NULL, (PetscMPIInt)n, MPIU_REAL, MPIU_SUM, 0, prob->comm));
+  PetscCall(PetscFree(own));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiProblemUpdateLaggedViscosity(FsiProblem prob, Vec U_old, PetscReal t_new, PetscReal *mu_inf_min)
 {
   const FsiViscosityLawOps *law = FsiViscosityLawOf(&prob->visc);
@@ -97,6 +118,8 @@ PetscErrorCode FsiProblemUpdateLaggedViscosity(FsiProblem prob, Vec U_old, Petsc
   }
   prob->mu_point_time = t_new;
   PetscCall(PetscFree(gamma2));
+  PetscCall(PointCoefficientsToRoot(prob, prob->mu_point));
+  if (law->lagged) PetscCall(PointCoefficientsToRoot(prob, prob->mu_hat_point));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPIU_REAL, MPIU_MIN, prob->comm));
   if (mu_inf_min) *mu_inf_min = low;
   PetscFunctionReturn(0);
