@@ -9,8 +9,8 @@
  *     (reference, or current X + xi);
  *   - facet points: position, outward normal, length element;
  *   - interpolation of P2 vector and P1 scalar fields;
- *   - one contraction of pointwise integrands with the test functions, for residuals, their
- *     row magnitudes and Jacobian columns alike.
+ *   - the contraction of pointwise integrands with the test functions: for residuals and
+ *     their row magnitudes, and row by row over the trial slots for element matrices.
  * The assembler (assemble.c), the cell integrals (cells.c), the point evaluations of
  * post-processing and history updates (evaluate.c) and the rupture solve all use it.
  *
@@ -127,37 +127,36 @@ typedef enum {
   FSI_CONTRACT_MAGNITUDE = 1
 } FsiContractMode;
 
-/* out[stride (FSI_DIM a + c)] += w (f0_c N_a + f1_cd dN_a/dX_d) for the P2 vector tests
- * (f0 may be NULL); stride 1 for a residual, FSI_MAX_SLOTS for a column of a row-major
- * element matrix (the cell Jacobians contract by rows instead: FsiContractVectorRows). */
-static inline void FsiContractVector(FsiContractMode mode, PetscReal w, const PetscReal f0[FSI_DIM], const PetscReal f1[FSI_DIM][FSI_DIM], const FsiPointBasis *pb, PetscReal *restrict out, PetscInt stride)
+/* out[FSI_DIM a + c] += w (f0_c N_a + f1_cd dN_a/dX_d) for the P2 vector tests of a residual
+ * (f0 may be NULL); the cell Jacobians contract by rows: FsiContractVectorRows. */
+static inline void FsiContractVector(FsiContractMode mode, PetscReal w, const PetscReal f0[FSI_DIM], const PetscReal f1[FSI_DIM][FSI_DIM], const FsiPointBasis *pb, PetscReal *restrict out)
 {
   if (mode == FSI_CONTRACT_MAGNITUDE) {
     for (PetscInt a = 0; a < FSI_P2_NB; a++)
       for (PetscInt c = 0; c < FSI_DIM; c++) {
         PetscReal abs_sum = f0 ? PetscAbsReal(f0[c] * pb->N2[a]) : 0;
         for (PetscInt d = 0; d < FSI_DIM; d++) abs_sum += PetscAbsReal(f1[c][d] * pb->dN2x[a][d]);
-        out[stride * (FSI_DIM * a + c)] += PetscAbsReal(w) * abs_sum;
+        out[FSI_DIM * a + c] += PetscAbsReal(w) * abs_sum;
       }
     return;
   }
-  /* Inline, so that a NULL f0 and the stride fold away, and out restrict, so that its
-   * stores do not force f1 and the basis to be reloaded; the terms summed in the magnitude
-   * loop's order (f0 N first). */
+  /* Inline, so that a NULL f0 folds away, and out restrict, so that its stores do not force
+   * f1 and the basis to be reloaded; the terms summed in the magnitude loop's order (f0 N
+   * first). */
   for (PetscInt a = 0; a < FSI_P2_NB; a++)
     for (PetscInt c = 0; c < FSI_DIM; c++) {
       PetscReal sum = f0 ? f0[c] * pb->N2[a] : 0;
       for (PetscInt d = 0; d < FSI_DIM; d++) sum += f1[c][d] * pb->dN2x[a][d];
-      out[stride * (FSI_DIM * a + c)] += w * sum;
+      out[FSI_DIM * a + c] += w * sum;
     }
 }
-/* out[stride i] += w fq N_i for the P1 scalar tests. */
-static inline void FsiContractScalar(FsiContractMode mode, PetscReal w, PetscReal fq, const FsiPointBasis *pb, PetscReal *restrict out, PetscInt stride)
+/* out[i] += w fq N_i for the P1 scalar tests of a residual. */
+static inline void FsiContractScalar(FsiContractMode mode, PetscReal w, PetscReal fq, const FsiPointBasis *pb, PetscReal *restrict out)
 {
   if (mode == FSI_CONTRACT_MAGNITUDE)
-    for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += PetscAbsReal(w * fq * pb->N1[i]);
+    for (PetscInt i = 0; i < FSI_P1_NB; i++) out[i] += PetscAbsReal(w * fq * pb->N1[i]);
   else
-    for (PetscInt i = 0; i < FSI_P1_NB; i++) out[stride * i] += w * fq * pb->N1[i];
+    for (PetscInt i = 0; i < FSI_P1_NB; i++) out[i] += w * fq * pb->N1[i];
 }
 
 /* The integrands of a cell's trial slots at one point, as structure of arrays: slot s's

@@ -86,7 +86,7 @@ static PetscErrorCode TractionResidual(FsiProblem prob, const FsiAssemblyContext
         FsiP2Basis(fp.xi, pb.N2, NULL);
         PetscCall(prob->boundary_data[b].traction(prob->boundary_data[b].traction_ctx, fp.x, fp.normal, ctx->time->t, val));
         for (PetscInt i = 0; i < FSI_DIM; i++) f0[i] = -val[i];
-        FsiContractVector(mode, prob->qline.w[g] * fp.ds, f0, (const PetscReal(*)[FSI_DIM])f1, &pb, Re, 1);
+        FsiContractVector(mode, prob->qline.w[g] * fp.ds, f0, (const PetscReal(*)[FSI_DIM])f1, &pb, Re);
       }
       PetscCall(VecSetValues(F, FSI_VEC_SLOTS, rows, Re, ADD_VALUES));
     }

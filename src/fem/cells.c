@@ -45,40 +45,74 @@ static PetscErrorCode FluidPointResidual(FsiProblem prob, const FsiAssemblyConte
     *ok = FsiFluidSetup(&prob->fluid, &ctx->variant, &pt, &st);
     if (!*ok) PetscFunctionReturn(0);
     FsiFluidResidual(&prob->fluid, &pt, &st, f0, f1, &fq);
-    FsiContractVector(mode, pb->wdet, f0, (const PetscReal(*)[FSI_DIM])f1, pb, Re, 1);
-    FsiContractScalar(mode, pb->wdet, fq, pb, Re + FSI_FLUID_P_SLOT, 1);
+    FsiContractVector(mode, pb->wdet, f0, (const PetscReal(*)[FSI_DIM])f1, pb, Re);
+    FsiContractScalar(mode, pb->wdet, fq, pb, Re + FSI_FLUID_P_SLOT);
   }
   if (ctx->mask.ale && cell->has_xi) {
     PetscReal u[FSI_DIM], H[FSI_DIM][FSI_DIM], f1[FSI_DIM][FSI_DIM];
     FsiInterpolateVector(pb, cell->xi, u, H);
     *ok = FsiAleResidual(&prob->ale, prob->ale_cell_factor[cell->cell], (const PetscReal(*)[FSI_DIM])H, f1);
     if (!*ok) PetscFunctionReturn(0);
-    FsiContractVector(mode, pb->wdet, NULL, (const PetscReal(*)[FSI_DIM])f1, pb, Re + FSI_FLUID_XI_SLOT, 1);
+    FsiContractVector(mode, pb->wdet, NULL, (const PetscReal(*)[FSI_DIM])f1, pb, Re + FSI_FLUID_XI_SLOT);
   }
   PetscFunctionReturn(0);
 }
 
-/* The fluid kernel's response (df0, df1, dfq) to one direction. */
+/* A kernel's linearised integrand (df0, df1, dfq) in one direction: the fluid's, the ALE
+ * extension's (df1 only) or the wall's (df1, dfq). */
 typedef struct {
   PetscReal f0[FSI_DIM], f1[FSI_DIM][FSI_DIM], fq;
-} FluidResponse;
+} Response;
+
+/* Slot s's integrand for the trial function of a vector field's component c at a node with
+ * basis value N and gradient dN, from the responses to the unit values (value, NULL when the
+ * value does not enter) and unit gradients: N value[c] + sum_j dN_j grad[c][j].  The
+ * linearisations are linear in the direction, so this is their response to the trial
+ * function itself. */
+static void VectorTrialIntegrand(const Response *value, const Response grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
+{
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    PetscReal f0 = value ? N * value[c].f0[i] : 0;
+    for (PetscInt j = 0; j < FSI_DIM; j++) f0 += dN[j] * grad[c][j].f0[i];
+    R->f0[i][s] = f0;
+    for (PetscInt k = 0; k < FSI_DIM; k++) {
+      PetscReal f1 = value ? N * value[c].f1[i][k] : 0;
+      for (PetscInt j = 0; j < FSI_DIM; j++) f1 += dN[j] * grad[c][j].f1[i][k];
+      R->f1[i][k][s] = f1;
+    }
+  }
+  PetscReal fq = value ? N * value[c].fq : 0;
+  for (PetscInt j = 0; j < FSI_DIM; j++) fq += dN[j] * grad[c][j].fq;
+  R->fq[s] = fq;
+}
+
+/* Slot s's integrand for the trial function of a scalar field (P1, basis value N), from the
+ * response to its unit value: N unit. */
+static void ScalarTrialIntegrand(const Response *unit, PetscReal N, PetscInt s, FsiSlotIntegrands *R)
+{
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    R->f0[i][s] = N * unit->f0[i];
+    for (PetscInt k = 0; k < FSI_DIM; k++) R->f1[i][k][s] = N * unit->f1[i][k];
+  }
+  R->fq[s] = N * unit->fq;
+}
 
 /* The kernel's linearisation at a point as its responses to the unit perturbations of each
  * field's value and gradient (PETSc's pointwise Jacobians g0..g3).  The linearisation is
  * linear in the direction, so a trial function's response is a combination of these
- * (FluidTrialIntegrand): 13 kernel calls a point instead of one per slot (27). */
+ * (VectorTrialIntegrand): 13 kernel calls a point instead of one per slot (27). */
 typedef struct {
-  FluidResponse v_value[FSI_DIM], v_grad[FSI_DIM][FSI_DIM], p, xi_value[FSI_DIM], xi_grad[FSI_DIM][FSI_DIM];
+  Response v_value[FSI_DIM], v_grad[FSI_DIM][FSI_DIM], p, xi_value[FSI_DIM], xi_grad[FSI_DIM][FSI_DIM];
 } FluidTangent;
 
-static void FluidUnitResponse(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, FluidResponse *r)
+static void FluidUnitResponse(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, Response *r)
 {
   FsiFluidLinearized(&prob->fluid, &ctx->variant, shift, pt, st, d, r->f0, r->f1, &r->fq);
 }
 
 /* The responses to the unit values e_c and unit gradients e_c (x) e_j of one vector field,
  * the velocity or the mesh displacement (field). */
-static void FluidVectorResponses(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, FsiFluidDirectionKind field, FluidResponse value[FSI_DIM], FluidResponse grad[FSI_DIM][FSI_DIM])
+static void FluidVectorResponses(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, FsiFluidDirectionKind field, Response value[FSI_DIM], Response grad[FSI_DIM][FSI_DIM])
 {
   for (PetscInt c = 0; c < FSI_DIM; c++) {
     FsiFluidDirection d = {.only = field};
@@ -102,25 +136,6 @@ static void FluidTangentAt(FsiProblem prob, const FsiAssemblyContext *ctx, Petsc
   if (xi_trials) FluidVectorResponses(prob, ctx, shift, pt, st, FSI_FLUID_DIR_XI, T->xi_value, T->xi_grad);
 }
 
-/* The integrand of the trial function of a vector field's component c at a node with basis
- * value N and gradient dN, into slot s: N value[c] + sum_j dN_j grad[c][j]. */
-static void FluidTrialIntegrand(const FluidResponse value[FSI_DIM], const FluidResponse grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
-{
-  for (PetscInt i = 0; i < FSI_DIM; i++) {
-    PetscReal f0 = N * value[c].f0[i];
-    for (PetscInt j = 0; j < FSI_DIM; j++) f0 += dN[j] * grad[c][j].f0[i];
-    R->f0[i][s] = f0;
-    for (PetscInt k = 0; k < FSI_DIM; k++) {
-      PetscReal f1 = N * value[c].f1[i][k];
-      for (PetscInt j = 0; j < FSI_DIM; j++) f1 += dN[j] * grad[c][j].f1[i][k];
-      R->f1[i][k][s] = f1;
-    }
-  }
-  PetscReal fq = N * value[c].fq;
-  for (PetscInt j = 0; j < FSI_DIM; j++) fq += dN[j] * grad[c][j].fq;
-  R->fq[s] = fq;
-}
-
 static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscInt q, const FsiPointBasis *pb, PetscReal *Ke, PetscBool *ok)
 {
   const PetscBool   xi_trials = (PetscBool)(cell->has_xi && !cell->geometry_given);
@@ -136,19 +151,11 @@ static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyCo
   if (!*ok) PetscFunctionReturn(0);
   FluidTangentAt(prob, ctx, cell->shift, &pt, &st, xi_trials, &T);
   for (PetscInt b = 0; b < FSI_P2_NB; b++)
-    for (PetscInt c = 0; c < FSI_DIM; c++) FluidTrialIntegrand(T.v_value, (const FluidResponse(*)[FSI_DIM])T.v_grad, pb->N2[b], pb->dN2x[b], c, FSI_DIM * b + c, &R);
-  for (PetscInt i = 0; i < FSI_P1_NB; i++) {
-    const PetscReal N = pb->N1[i];
-    const PetscInt  s = FSI_FLUID_P_SLOT + i;
-    for (PetscInt k = 0; k < FSI_DIM; k++) {
-      R.f0[k][s] = N * T.p.f0[k];
-      for (PetscInt j = 0; j < FSI_DIM; j++) R.f1[k][j][s] = N * T.p.f1[k][j];
-    }
-    R.fq[s] = N * T.p.fq;
-  }
+    for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(T.v_value, (const Response(*)[FSI_DIM])T.v_grad, pb->N2[b], pb->dN2x[b], c, FSI_DIM * b + c, &R);
+  for (PetscInt i = 0; i < FSI_P1_NB; i++) ScalarTrialIntegrand(&T.p, pb->N1[i], FSI_FLUID_P_SLOT + i, &R);
   if (ns > FSI_FLUID_XI_SLOT)
     for (PetscInt b = 0; b < FSI_P2_NB; b++)
-      for (PetscInt c = 0; c < FSI_DIM; c++) FluidTrialIntegrand(T.xi_value, (const FluidResponse(*)[FSI_DIM])T.xi_grad, pb->N2[b], pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
+      for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(T.xi_value, (const Response(*)[FSI_DIM])T.xi_grad, pb->N2[b], pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
   FsiContractVectorRows(pb->wdet, &R, PETSC_TRUE, 0, ns, pb, Ke);
   FsiContractScalarRows(pb->wdet, &R, 0, ns, pb, Ke + FSI_FLUID_P_SLOT * FSI_MAX_SLOTS);
   PetscFunctionReturn(0);
@@ -158,26 +165,20 @@ static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyCo
  * e_c (x) e_j, combined per trial function as sum_j dN_b,j (its value does not enter). */
 static void AleJacobian(FsiProblem prob, const FsiCell *cell, const FsiPointBasis *pb, PetscReal *Ke)
 {
-  PetscReal         u[FSI_DIM], H[FSI_DIM][FSI_DIM], A[FSI_DIM][FSI_DIM][FSI_DIM][FSI_DIM];
+  PetscReal         u[FSI_DIM], H[FSI_DIM][FSI_DIM];
+  Response          A[FSI_DIM][FSI_DIM];
   FsiSlotIntegrands R;
 
+  memset(A, 0, sizeof A); /* the extension's f0 and fq are zero */
   FsiInterpolateVector(pb, cell->xi, u, H);
   for (PetscInt c = 0; c < FSI_DIM; c++)
     for (PetscInt j = 0; j < FSI_DIM; j++) {
       PetscReal dH[FSI_DIM][FSI_DIM] = {{0}};
       dH[c][j]                       = 1;
-      FsiAleLinearized(&prob->ale, prob->ale_cell_factor[cell->cell], (const PetscReal(*)[FSI_DIM])H, (const PetscReal(*)[FSI_DIM])dH, A[c][j]);
+      FsiAleLinearized(&prob->ale, prob->ale_cell_factor[cell->cell], (const PetscReal(*)[FSI_DIM])H, (const PetscReal(*)[FSI_DIM])dH, A[c][j].f1);
     }
   for (PetscInt b = 0; b < FSI_P2_NB; b++)
-    for (PetscInt c = 0; c < FSI_DIM; c++) {
-      const PetscInt s = FSI_FLUID_XI_SLOT + FSI_DIM * b + c;
-      for (PetscInt i = 0; i < FSI_DIM; i++)
-        for (PetscInt k = 0; k < FSI_DIM; k++) {
-          PetscReal f1 = 0;
-          for (PetscInt j = 0; j < FSI_DIM; j++) f1 += pb->dN2x[b][j] * A[c][j][i][k];
-          R.f1[i][k][s] = f1;
-        }
-    }
+    for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(NULL, (const Response(*)[FSI_DIM])A, 0, pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
   FsiContractVectorRows(pb->wdet, &R, PETSC_FALSE, FSI_FLUID_XI_SLOT, FSI_MAX_SLOTS, pb, Ke + FSI_FLUID_XI_SLOT * FSI_MAX_SLOTS);
 }
 
@@ -224,8 +225,8 @@ PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *t
     if (!FsiBasisAtQuadrature(tab, k, xe, &pb)) return PETSC_FALSE;
     SolidPoint(&pb, xi, q, xi_tt, t, &pt);
     if (!FsiSolidResidual(par, &pt, f0, f1, &fq)) return PETSC_FALSE;
-    FsiContractVector(mode, pb.wdet, f0, (const PetscReal(*)[FSI_DIM])f1, &pb, Re, 1);
-    if (q) FsiContractScalar(mode, pb.wdet, fq, &pb, Re + FSI_SOLID_P_SLOT, 1);
+    FsiContractVector(mode, pb.wdet, f0, (const PetscReal(*)[FSI_DIM])f1, &pb, Re);
+    if (q) FsiContractScalar(mode, pb.wdet, fq, &pb, Re + FSI_SOLID_P_SLOT);
   }
   return PETSC_TRUE;
 }
@@ -238,44 +239,29 @@ PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *ta
     FsiPointBasis     pb;
     FsiSolidPoint     pt;
     FsiSlotIntegrands R;
-    /* the law's linearisation, linear in the direction: its responses to the unit gradients
-     * e_c (x) e_j (A) and to a unit pressure (Ap), combined per trial function */
-    PetscReal A[FSI_DIM][FSI_DIM][FSI_DIM][FSI_DIM], Aq[FSI_DIM][FSI_DIM], Ap[FSI_DIM][FSI_DIM], Apq;
+    /* the law's responses to the unit gradients e_c (x) e_j (A) and to a unit pressure (Ap);
+     * the inertia rho_s shift^2 phi is the unit values' (M) */
+    Response A[FSI_DIM][FSI_DIM], Ap, M[FSI_DIM];
+    memset(A, 0, sizeof A); /* the law's f0 is zero, and M's but for the mass */
+    memset(&Ap, 0, sizeof Ap);
+    memset(M, 0, sizeof M);
     if (!FsiBasisAtQuadrature(tab, k, xe, &pb)) return PETSC_FALSE;
     SolidPoint(&pb, xi, q, NULL, 0, &pt);
-    for (PetscInt c = 0; c < FSI_DIM; c++)
+    for (PetscInt c = 0; c < FSI_DIM; c++) {
+      M[c].f0[c] = mass;
       for (PetscInt j = 0; j < FSI_DIM; j++) {
         FsiSolidPoint d = {{{0}}, 0, {0}, 0};
         d.grad_xi[c][j] = 1;
-        FsiSolidLinearized(par, &pt, &d, A[c][j], &Aq[c][j]);
+        FsiSolidLinearized(par, &pt, &d, A[c][j].f1, &A[c][j].fq);
       }
+    }
     if (q) {
       const FsiSolidPoint d = {{{0}}, 1, {0}, 0};
-      FsiSolidLinearized(par, &pt, &d, Ap, &Apq);
+      FsiSolidLinearized(par, &pt, &d, Ap.f1, &Ap.fq);
     }
     for (PetscInt b = 0; b < FSI_P2_NB; b++)
-      for (PetscInt c = 0; c < FSI_DIM; c++) {
-        const PetscInt s = FSI_DIM * b + c;
-        for (PetscInt i = 0; i < FSI_DIM; i++) {
-          R.f0[i][s] = i == c ? mass * pb.N2[b] : 0; /* rho_s shift^2 phi: the inertia */
-          for (PetscInt l = 0; l < FSI_DIM; l++) {
-            PetscReal f1 = 0;
-            for (PetscInt j = 0; j < FSI_DIM; j++) f1 += pb.dN2x[b][j] * A[c][j][i][l];
-            R.f1[i][l][s] = f1;
-          }
-        }
-        PetscReal fq = 0;
-        for (PetscInt j = 0; j < FSI_DIM; j++) fq += pb.dN2x[b][j] * Aq[c][j];
-        R.fq[s] = fq;
-      }
-    for (PetscInt m = 0; m < FSI_P1_NB && q; m++) {
-      const PetscInt s = FSI_SOLID_P_SLOT + m;
-      for (PetscInt i = 0; i < FSI_DIM; i++) {
-        R.f0[i][s] = 0;
-        for (PetscInt l = 0; l < FSI_DIM; l++) R.f1[i][l][s] = pb.N1[m] * Ap[i][l];
-      }
-      R.fq[s] = pb.N1[m] * Apq;
-    }
+      for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(M, (const Response(*)[FSI_DIM])A, pb.N2[b], pb.dN2x[b], c, FSI_DIM * b + c, &R);
+    for (PetscInt m = 0; m < FSI_P1_NB && q; m++) ScalarTrialIntegrand(&Ap, pb.N1[m], FSI_SOLID_P_SLOT + m, &R);
     FsiContractVectorRows(pb.wdet, &R, mass != 0 ? PETSC_TRUE : PETSC_FALSE, 0, nslots, &pb, Ke);
     if (q) FsiContractScalarRows(pb.wdet, &R, 0, nslots, &pb, Ke + FSI_SOLID_P_SLOT * FSI_MAX_SLOTS);
   }

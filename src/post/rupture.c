@@ -270,7 +270,7 @@ static PetscErrorCode AssembleCells(FsiRupture r, const PetscScalar *u)
       FsiBasisAtQuadrature(tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb);
       FsiInterpolateVectorValue(&pb, (const PetscReal(*)[FSI_DIM])xe, x);
       PetscCall(r->body_force(r->ctx, x, f));
-      FsiContractVector(FSI_CONTRACT_RESIDUAL, pb.wdet, f, f1, &pb, bf, 1);
+      FsiContractVector(FSI_CONTRACT_RESIDUAL, pb.wdet, f, f1, &pb, bf);
     }
     for (PetscInt i = 0; i < ZONE_SLOTS; i++) be[i] = bf[i];
     PetscCall(MatSetValues(r->A, ZONE_SLOTS, dofs, ZONE_SLOTS, dofs, Kz, ADD_VALUES));
@@ -311,7 +311,7 @@ static PetscErrorCode AssembleTraction(FsiRupture r, const PetscScalar *u, const
       PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted blood cell next to the zone");
       T2MatVec(st.sigma, fp.normal, tr);
       FsiBasisAtPoint((const PetscReal(*)[FSI_DIM])xe, fp.xi, &pb);
-      FsiContractVector(FSI_CONTRACT_RESIDUAL, ql->w[g] * fp.ds, tr, f1, &pb, bf, 1);
+      FsiContractVector(FSI_CONTRACT_RESIDUAL, ql->w[g] * fp.ds, tr, f1, &pb, bf);
       for (PetscInt i = 0; i < FSI_DIM; i++) force_sum[i] += ql->w[g] * fp.ds * tr[i];
       *length += ql->w[g] * fp.ds;
     }
