@@ -150,7 +150,7 @@ PetscErrorCode FsiCaseSetFromOptions(MPI_Comm comm, const char *case_file, FsiCa
 static PetscBool ReadLater(const char *name)
 {
   /* newton_fieldsplit_<block>_: the blocks of -newton_linear_solver block (monolithic.c) */
-  static const char *later[] = {"newton_mat_mumps_", "newton_fieldsplit_flow_wall_", "newton_fieldsplit_mesh_", "newton_pc_factor_", "fluid_solve_mat_mumps_", "wall_solve_mat_mumps_", "ale_solve_mat_mumps_", "rupture_mat_mumps_", NULL};
+  static const char *later[] = {"newton_mat_mumps_", "newton_fieldsplit_flow_wall_", "newton_fieldsplit_flow_", "newton_fieldsplit_wall_", "newton_fieldsplit_mesh_", "newton_pc_factor_", "fluid_solve_mat_mumps_", "wall_solve_mat_mumps_", "ale_solve_mat_mumps_", "rupture_mat_mumps_", NULL};
   for (int i = 0; later[i]; i++)
     if (!strncmp(name, later[i], strlen(later[i]))) return PETSC_TRUE;
   return PETSC_FALSE;

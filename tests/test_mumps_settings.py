@@ -20,7 +20,7 @@
    rank, ordered by METIS's nested dissection in PETSc's convention, metisnd_petsc: less fill
    than PETSc's own nested dissection, measured 2.88 against 3.30), checked symmetric at its
    first factorization.  On the paper case (coarse mesh, 10
-   steps) the results are those of MUMPS's LU of the same block to 1e-9 of each series'
+   steps, the wall with the flow: -block_wall joint) the results are those of MUMPS's LU of the same block to 1e-9 of each series'
    scale, with the same Newton iterations and FGMRES iterations (one a Newton step: the
    Gauss-Seidel sweep is as good as before).
 usage: test_mumps_settings.py STENOFSI SOURCE_DIR WORK_DIR"""
@@ -84,7 +84,7 @@ def paper(name, opts):
     out = os.path.join(work, 'mumps_paper_' + name)
     shutil.rmtree(out, ignore_errors=True)
     r = subprocess.run([exe, os.path.join(src, 'cases', 'paper.opts'), '-mesh_size_factor', '2', '-t_final', '0.1', '-output_every', '0', '-quiet', '-output_dir', out,
-                        '-newton_fieldsplit_mesh_ksp_view', '::ascii_info', '-log_view'] + opts, capture_output=True, text=True)
+                        '-block_wall', 'joint', '-newton_fieldsplit_mesh_ksp_view', '::ascii_info', '-log_view'] + opts, capture_output=True, text=True)
     check('paper, mesh block %s: completes' % name, r.returncode == 0, r.stderr.strip()[-300:])
     s = json.load(open(os.path.join(out, 'summary.json')))
     rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))

@@ -17,6 +17,9 @@ exact Newton (-newton_max_setup_calls 1), and its refresh rules must fire when t
    number of steps and factorizations as the direct default: it changes how each Newton
    step's linear system is solved, not when the Jacobian is refreshed.
    A block whose factorization fails fails the step as a failed LU of the whole does.
+   The same with the wall in a block of its own (-block_wall separate: the flow, the wall,
+   the mesh's interior; the paper case file's choice): three blocks, the same results to
+   10 rtol, no more factorizations.
 4. After each checkpoint (-checkpoint_every 5: steps 5, 10, 15, 20) the next step starts
    with a fresh factorization, as a restart would: none_held = 1 + 4.
 usage: test_newton_reuse.py STENOFSI SOURCE_DIR WORK_DIR"""
@@ -24,6 +27,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -36,11 +40,16 @@ NOT_RESULTS = ('step', 'accepted', 'step_time_s', 'residual', 'newton_iterations
 PAIRS = (('_fx', '_fy'), ('_ux', '_uy'), ('_x', '_y'))
 
 
+last_stdout = ''
+
+
 def run(name, opts):
+    global last_stdout
     out = os.path.join(work, 'reuse_' + name)
     shutil.rmtree(out, ignore_errors=True)
     r = subprocess.run([exe, os.path.join(src, 'cases', 'paper.opts'), '-mesh_size_factor', '2', '-t_final', '0.205', '-output_every', '0', '-quiet', '-output_dir', out] + opts, capture_output=True, text=True)
     check('%s: completes' % name, r.returncode == 0, r.stderr.strip()[-300:])
+    last_stdout = r.stdout
     s = json.load(open(os.path.join(out, 'summary.json')))
     rows = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
     shutil.rmtree(out, ignore_errors=True)
@@ -87,10 +96,13 @@ check('the shorter last step refreshes by its key (the shift)', by['key'] >= 1, 
 check('the contraction rule fires', by['contraction'] >= 1, str(by))
 check('no solve needed the exact retry here', s_def['newton']['retried_exact'] == 0)
 
-s_bl, rows_bl = run('block', ['-newton_linear_solver', 'block'])
-worst, where = largest_difference(rows_bl, rows_ex)
-check('block solver against exact Newton: every series value within 10 rtol of its scale', len(rows_bl) == 22 and worst <= 10 * RTOL, '%d rows, %.2e at %s' % (len(rows_bl), worst, where))
-check('block solver: no more factorizations than the direct default, no exact retry', s_bl['factorizations'] <= f_def and s_bl['newton']['retried_exact'] == 0, '%d against %d' % (s_bl['factorizations'], f_def))
+for wall, nsplits in (('joint', 2), ('separate', 3)):
+    s_bl, rows_bl = run('block_' + wall, ['-newton_linear_solver', 'block', '-block_wall', wall, '-newton_ksp_view', '::ascii_info'])
+    splits = set(re.findall(r'total splits = (\d+)', last_stdout))
+    check('block solver (-block_wall %s): %d blocks' % (wall, nsplits), splits == {str(nsplits)}, str(splits))
+    worst, where = largest_difference(rows_bl, rows_ex)
+    check('block solver (-block_wall %s) against exact Newton: every series value within 10 rtol of its scale' % wall, len(rows_bl) == 22 and worst <= 10 * RTOL, '%d rows, %.2e at %s' % (len(rows_bl), worst, where))
+    check('block solver (-block_wall %s): no more factorizations than the direct default, no exact retry' % wall, s_bl['factorizations'] <= f_def and s_bl['newton']['retried_exact'] == 0, '%d against %d' % (s_bl['factorizations'], f_def))
 
 # a block whose factorization fails (MUMPS allowed 1 MB of working memory) fails the step,
 # named in the reason,
@@ -99,7 +111,7 @@ check('block solver: no more factorizations than the direct default, no exact re
 out = os.path.join(work, 'reuse_block_lu_fails')
 shutil.rmtree(out, ignore_errors=True)
 r = subprocess.run([exe, os.path.join(src, 'cases', 'paper.opts'), '-mesh_size_factor', '2', '-t_final', '0.01', '-output_every', '0', '-quiet', '-output_dir', out,
-                    '-newton_linear_solver', 'block', '-newton_fieldsplit_flow_wall_mat_mumps_icntl_23', '1'], capture_output=True, text=True)
+                    '-newton_linear_solver', 'block', '-block_wall', 'joint', '-newton_fieldsplit_flow_wall_mat_mumps_icntl_23', '1'], capture_output=True, text=True)
 s_f = json.load(open(os.path.join(out, 'summary.json'))) if os.path.exists(os.path.join(out, 'summary.json')) else {}
 check('block solver, a block\'s factorization fails: the run fails with the reason, no internal error',
       r.returncode != 0 and 'internal error' not in r.stderr and s_f.get('status') == 'failed' and 'LU factorization of the flow_wall block of the Jacobian failed' in s_f.get('reason', '') and r.stderr.count('rejected') >= 2,

@@ -16,7 +16,7 @@ usage: tools/stiffness_sweep.py [--case paper|turek_hron|fsi3] [--factors 1,1e-1
 --extend keeps dividing the stiffness by 10 below the last factor while the monolithic
 scheme completes (at every dt), down to 1e-8.  The schemes: monolithic (the default Newton,
 which keeps its factored Jacobian), exact (monolithic with exact Newton,
--newton_max_setup_calls 1), block (the default Newton with -newton_linear_solver block),
+-newton_max_setup_calls 1), block (the default Newton with -newton_linear_solver block, the wall with the flow), block_wall (the same, the wall a block of its own: -block_wall separate),
 explicit and implicit (partitioned)."""
 import argparse
 import os
@@ -63,7 +63,8 @@ else:
 
 ALL_SCHEMES = {'monolithic': ('monolithic', ['-scheme', 'monolithic']),
                'exact': ('monolithic, exact Newton', ['-scheme', 'monolithic', '-newton_max_setup_calls', '1']),
-               'block': ('monolithic, block linear solver', ['-scheme', 'monolithic', '-newton_linear_solver', 'block']),
+               'block': ('monolithic, block linear solver', ['-scheme', 'monolithic', '-newton_linear_solver', 'block', '-block_wall', 'joint']),
+               'block_wall': ('monolithic, block linear solver, the wall a block of its own', ['-scheme', 'monolithic', '-newton_linear_solver', 'block', '-block_wall', 'separate']),
                'explicit': ('partitioned explicit', ['-scheme', 'partitioned', '-coupling', 'explicit']),
                'implicit': ('partitioned implicit (Aitken)', ['-scheme', 'partitioned', '-coupling', 'implicit'])}
 if a.omega0 is not None:

@@ -94,14 +94,16 @@ PetscErrorCode FsiNewtonSetFromOptions(FsiNewton newton, const char *prefix);
  * iteration's contraction |F_k| / |F_k-1| exceeds refresh_contraction (PETSC_INFINITY: never
  * for that reason). */
 PetscErrorCode FsiNewtonSetReuse(FsiNewton newton, PetscBool reuse_factorization, PetscInt max_setup_calls, PetscReal refresh_contraction);
-/* The two blocks of unknowns of -newton_linear_solver block, in the order of the Gauss-Seidel
- * sweep (the monolithic scheme: the flow and the wall, then the mesh's interior, whose
- * harmonic-extension block is constant and so factored once).  spd1: the second block is
- * symmetric positive definite, and it is factored by Cholesky instead of LU (PETSc's own on
- * one rank, MUMPS's on more).  Call
- * before FsiNewtonSetFromOptions; the names are the PETSc options' (-newton_fieldsplit_<name>_),
+/* The blocks of unknowns of -newton_linear_solver block (2 to FSI_NEWTON_MAX_BLOCKS), in the
+ * order of the Gauss-Seidel sweep (the monolithic scheme: the flow and the wall, or the flow,
+ * then the wall; then the mesh's interior, whose harmonic-extension block is constant and so
+ * factored once).  The last block is factored again only when its entries changed.
+ * spd_last: the last block is symmetric positive definite, and it is factored by Cholesky
+ * instead of LU (PETSc's own on one rank, MUMPS's on more).  Call before
+ * FsiNewtonSetFromOptions; the names are the PETSc options' (-newton_fieldsplit_<name>_),
  * which may still choose another factorization (-newton_fieldsplit_<name>_pc_type lu). */
-PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, const char *name0, IS is0, const char *name1, IS is1, PetscBool spd1);
+#define FSI_NEWTON_MAX_BLOCKS 3
+PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, PetscInt nblocks, const char *const names[], const IS is[], PetscBool spd_last);
 /* The Jacobian's key: a factorization made under another key is not reused (the time
  * scheme's shift: a step of another size, a scheme's start-up step). */
 PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton newton, PetscReal key);

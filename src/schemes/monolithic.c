@@ -13,6 +13,13 @@ typedef enum {
 } Predictor;
 static const char *const Predictors[] = {"previous", "linear", "Predictor", "PREDICTOR_", NULL};
 
+/* -block_wall: where the block solver puts the wall's unknowns */
+typedef enum {
+  WALL_BLOCK_JOINT    = 0,
+  WALL_BLOCK_SEPARATE = 1
+} WallBlock;
+static const char *const WallBlocks[] = {"joint", "separate", "WallBlock", "WALL_BLOCK_", NULL};
+
 typedef struct {
   Mat             J;
   FsiNewton       newton;
@@ -45,26 +52,46 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->U_prev));
   PetscCall(FsiNewtonCreate(prob->comm, m->uscale, m->J, FsiProblemResidualCallback, FsiProblemJacobianCallback, FsiProblemMatrixCallback, &m->solve, &prob->timers, &m->newton));
   PetscCall(FsiNewtonSetReuse(m->newton, PETSC_TRUE, 10, 0.1));
+  PetscInt wall_block = (PetscInt)WALL_BLOCK_JOINT;
+  PetscOptionsBegin(prob->comm, NULL, "Monolithic scheme", NULL);
+  PetscCall(PetscOptionsEList("-predictor", "initial guess of each step: previous (the last state) or linear (extrapolated from the last two)", NULL, Predictors, 2, Predictors[pred], &pred, NULL));
+  PetscCall(PetscOptionsEList(
+    "-block_wall",
+    "-newton_linear_solver block: the wall's unknowns (its displacement and hydrostatic pressure) joint (one block with the flow: the sweep keeps the fluid-wall coupling, for strong added mass) or separate (a block of their own between the flow and the mesh: two smaller factorizations, the coupling left to FGMRES)",
+    NULL, WallBlocks, 2, WallBlocks[wall_block], &wall_block, NULL));
+  PetscOptionsEnd();
+  m->predictor = (Predictor)pred;
   if (prob->layout->active[FSI_FIELD_XI] && prob->layout->active[FSI_FIELD_V]) {
-    /* the blocks of -newton_linear_solver block: everything but the mesh's interior, then
-     * the mesh's interior (its harmonic extension couples to the rest only through the
-     * interface's displacement and the flow's dependence on the mesh) */
-    const FsiField xi[] = {FSI_FIELD_XI};
-    IS             mesh, flow_wall;
+    /* the blocks of -newton_linear_solver block: everything but the mesh's interior (the
+     * flow and the wall, in one block or two), then the mesh's interior (its harmonic
+     * extension couples to the rest only through the interface's displacement and the
+     * flow's dependence on the mesh) */
+    const FsiField xi[] = {FSI_FIELD_XI}, wall_fields[] = {FSI_FIELD_XI, FSI_FIELD_PHS};
+    IS             is[3], rest;
+    PetscInt       nblocks = 0, nwall = 0;
+    const char    *names[3];
     /* the mesh's free unknowns: its constrained ones go with the flow and wall, so that the
      * mesh block is the extension's stiffness, symmetric like the extension itself */
-    PetscCall(FsiLayoutCreateFreeFieldIS(prob->layout, 1, xi, 1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID, &mesh));
-    PetscCall(ISComplement(mesh, prob->layout->rstart, prob->layout->rend, &flow_wall));
-    PetscCall(FsiNewtonSetBlocks(m->newton, "flow_wall", flow_wall, "mesh", mesh, FsiAleIsLinear(&prob->ale)));
-    PetscCall(ISDestroy(&mesh));
-    PetscCall(ISDestroy(&flow_wall));
+    PetscCall(FsiLayoutCreateFreeFieldIS(prob->layout, 1, xi, 1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID, &is[2]));
+    if (wall_block == WALL_BLOCK_SEPARATE) {
+      PetscCall(FsiLayoutCreateFieldIS(prob->layout, 2, wall_fields, 1 << FSI_REGION_SOLID, 0, &is[1]));
+      PetscCall(ISGetSize(is[1], &nwall));
+      PetscCheck(nwall > 0, prob->comm, PETSC_ERR_USER_INPUT, "-block_wall separate: the mesh has no wall");
+      PetscCall(ISExpand(is[1], is[2], &rest));
+      PetscCall(ISSort(rest));
+      PetscCall(ISComplement(rest, prob->layout->rstart, prob->layout->rend, &is[0]));
+      PetscCall(ISDestroy(&rest));
+      names[0] = "flow", names[1] = "wall", names[2] = "mesh", nblocks = 3;
+    } else {
+      PetscCall(ISComplement(is[2], prob->layout->rstart, prob->layout->rend, &is[0]));
+      is[1]    = is[2];
+      names[0] = "flow_wall", names[1] = "mesh", nblocks = 2;
+    }
+    PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
+    for (PetscInt b = 0; b < nblocks; b++) PetscCall(ISDestroy(&is[b]));
   }
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));
   PetscCall(FsiProblemNewtonFields(prob, m->newton));
-  PetscOptionsBegin(prob->comm, NULL, "Monolithic scheme", NULL);
-  PetscCall(PetscOptionsEList("-predictor", "initial guess of each step: previous (the last state) or linear (extrapolated from the last two)", NULL, Predictors, 2, Predictors[pred], &pred, NULL));
-  PetscOptionsEnd();
-  m->predictor = (Predictor)pred;
   PetscFunctionReturn(0);
 }
 

@@ -72,13 +72,14 @@ struct _n_FsiNewton {
   Mat               J, P; /* P: the lagged preconditioner's matrix (gmres) */
   Vec               pc_work;
   FsiMatrixCreateFn create_matrix;
-  PetscInt          linear_solver;     /* LinearSolver (an index of -linear_solver's list) */
-  char              block_name[2][32]; /* block: the two blocks' names and unknowns */
-  IS                block_is[2];
-  Mat               block_held; /* block: the second block's matrix of its held factorization */
+  PetscInt          linear_solver; /* LinearSolver (an index of -linear_solver's list) */
+  PetscInt          nblocks;       /* block: the blocks' number, names and unknowns */
+  char              block_name[FSI_NEWTON_MAX_BLOCKS][32];
+  IS                block_is[FSI_NEWTON_MAX_BLOCKS];
+  Mat               block_held; /* block: the last block's matrix of its held factorization */
   PetscReal         block_rtol;
   PetscBool         blocks_configured;
-  PetscBool         block_spd;        /* block: the second block is SPD (Cholesky) */
+  PetscBool         block_spd;        /* block: the last block is SPD (Cholesky) */
   char              failed_block[48]; /* block: "the <name> block of " the failed factorization, or "" */
   PetscInt          gmres_maxl;
   PetscReal         gmres_eta;
@@ -220,12 +221,12 @@ static PetscErrorCode CheckSymmetric(FsiNewton nt, KSP ksp)
   PetscCall(KSPGetOperators(ksp, &A, NULL));
   PetscCall(MatNorm(A, NORM_MAX, &amax));
   PetscCall(MatIsSymmetric(A, 1e-13 * amax, &symmetric));
-  PetscCheck(symmetric, nt->comm, PETSC_ERR_PLIB, "the %s block was declared symmetric positive definite, but it is not symmetric", nt->block_name[1]);
+  PetscCheck(symmetric, nt->comm, PETSC_ERR_PLIB, "the %s block was declared symmetric positive definite, but it is not symmetric", nt->block_name[nt->nblocks - 1]);
   PetscFunctionReturn(0);
 }
 
 /* block: factor the blocks the field split has just extracted from the Jacobian; the
- * second one only if its entries differ from those of its held factorization. */
+ * last one only if its entries differ from those of its held factorization. */
 static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
 {
   KSP     *sub;
@@ -233,13 +234,14 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
 
   PetscFunctionBeginUser;
   PetscCall(PCFieldSplitGetSubKSP(pc, &nsub, &sub));
-  PetscCheck(nsub == 2, nt->comm, PETSC_ERR_PLIB, "the block solver has %" PetscInt_FMT " blocks, not 2", nsub);
+  PetscCheck(nsub == nt->nblocks, nt->comm, PETSC_ERR_PLIB, "the block solver has %" PetscInt_FMT " blocks, not %" PetscInt_FMT, nsub, nt->nblocks);
+  const PetscInt last = nt->nblocks - 1;
   if (!nt->blocks_configured) { /* the blocks exist once the split is set up */
     PetscMPIInt size;
     PetscCallMPI(MPI_Comm_size(nt->comm, &size));
-    for (PetscInt b = 0; b < 2; b++) {
+    for (PetscInt b = 0; b < nt->nblocks; b++) {
       PC              pcb;
-      const PetscBool spd = (PetscBool)(b == 1 && nt->block_spd);
+      const PetscBool spd = (PetscBool)(b == last && nt->block_spd);
       PetscCall(KSPSetType(sub[b], KSPPREONLY));
       PetscCall(KSPGetPC(sub[b], &pcb));
       if (spd) { /* checked once, and kept through the block's re-extractions (ETERNAL):
@@ -262,20 +264,20 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
     }
     nt->blocks_configured = PETSC_TRUE;
   }
-  for (PetscInt b = 0; b < 2 && *reason == PC_NOERROR; b++) {
+  for (PetscInt b = 0; b < nt->nblocks && *reason == PC_NOERROR; b++) {
     PC        pcb;
     Mat       A;
     PetscBool same = PETSC_FALSE;
     PetscCall(KSPGetPC(sub[b], &pcb));
     PetscCall(KSPGetOperators(sub[b], &A, NULL));
-    if (b == 1 && nt->block_held) PetscCall(MatEqual(A, nt->block_held, &same));
+    if (b == last && nt->block_held) PetscCall(MatEqual(A, nt->block_held, &same));
     PetscCall(PCSetReusePreconditioner(pcb, same));
     PetscCall(SetOutOfCore(nt, pcb));
     PetscCall(KSPSetUp(sub[b]));
     PetscCall(PCGetFailedReasonRank(pcb, reason));
     PetscCall(WorstReason(nt->comm, reason)); /* every rank stops at the same block: the next one's factorization is collective */
     if (*reason != PC_NOERROR) PetscCall(PetscSNPrintf(nt->failed_block, sizeof nt->failed_block, "the %s block of ", nt->block_name[b]));
-    if (b == 1 && !same && *reason == PC_NOERROR) {
+    if (b == last && !same && *reason == PC_NOERROR) {
       if (nt->block_held) PetscCall(MatCopy(A, nt->block_held, SAME_NONZERO_PATTERN));
       else PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &nt->block_held));
     }
@@ -292,7 +294,7 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
   PC pc;
 
   PetscFunctionBeginUser;
-  PetscCheck(nt->block_is[0] && nt->block_is[1], nt->comm, PETSC_ERR_USER_INPUT, "-%s_linear_solver block needs two blocks of unknowns: the monolithic scheme on a moving mesh gives them", nt->name);
+  PetscCheck(nt->nblocks >= 2, nt->comm, PETSC_ERR_USER_INPUT, "-%s_linear_solver block needs blocks of unknowns: the monolithic scheme on a moving mesh gives them", nt->name);
   { /* the whole Jacobian is not factored: its factorization's options would be read by nothing */
     PetscInt N;
     char   **names, **values, whole[2][64], bad[256] = "";
@@ -304,14 +306,14 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
         if (!strncmp(names[i], whole[k], strlen(whole[k]))) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
     PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
     PetscCheck(!bad[0], nt->comm, PETSC_ERR_USER_INPUT, "-%s does not reach -%s_linear_solver block's factorizations: give it to a block (-%s_fieldsplit_%s_%s or -%s_fieldsplit_%s_%s), or choose -%s_linear_solver direct", bad, nt->name, nt->name,
-               nt->block_name[0], bad + strlen(nt->name) + 1, nt->name, nt->block_name[1], bad + strlen(nt->name) + 1, nt->name);
+               nt->block_name[0], bad + strlen(nt->name) + 1, nt->name, nt->block_name[nt->nblocks - 1], bad + strlen(nt->name) + 1, nt->name);
   }
   PetscCall(KSPSetType(nt->ksp, KSPFGMRES));
   PetscCall(KSPSetTolerances(nt->ksp, nt->block_rtol, 0.0, PETSC_DEFAULT, 50));
   PetscCall(KSPGetPC(nt->ksp, &pc));
   PetscCall(PCSetType(pc, PCFIELDSPLIT));
   PetscCall(PCFieldSplitSetType(pc, PC_COMPOSITE_MULTIPLICATIVE));
-  for (PetscInt b = 0; b < 2; b++) PetscCall(PCFieldSplitSetIS(pc, nt->block_name[b], nt->block_is[b]));
+  for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(PCFieldSplitSetIS(pc, nt->block_name[b], nt->block_is[b]));
   PetscCall(KSPSetFromOptions(nt->ksp));
   { /* the field split is what block means: another preconditioner from the options would
      * replace it, and its factorization (PETSc's own LU: no pivoting) would fail later */
@@ -321,7 +323,7 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
     PetscCall(PCGetType(pc, &type));
     PetscCheck(split, nt->comm, PETSC_ERR_USER_INPUT,
                "-%s_pc_type %s would replace -%s_linear_solver block's field split: choose -%s_linear_solver direct or gmres, or give the blocks their options (-%s_fieldsplit_%s_pc_type, -%s_fieldsplit_%s_pc_type)", nt->name, type, nt->name,
-               nt->name, nt->name, nt->block_name[0], nt->name, nt->block_name[1]);
+               nt->name, nt->name, nt->block_name[0], nt->name, nt->block_name[nt->nblocks - 1]);
   }
   PetscFunctionReturn(0);
 }
@@ -753,17 +755,16 @@ PetscErrorCode FsiNewtonSetReuse(FsiNewton nt, PetscBool reuse_factorization, Pe
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, const char *name0, IS is0, const char *name1, IS is1, PetscBool spd1)
+PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *const names[], const IS is[], PetscBool spd_last)
 {
-  const char *names[2] = {name0, name1};
-  IS          is[2]    = {is0, is1};
-
   PetscFunctionBeginUser;
-  nt->block_spd = spd1;
-  for (PetscInt b = 0; b < 2; b++) {
+  PetscCheck(nblocks >= 2 && nblocks <= FSI_NEWTON_MAX_BLOCKS, nt->comm, PETSC_ERR_ARG_OUTOFRANGE, "the block solver takes 2 to %d blocks, not %" PetscInt_FMT, FSI_NEWTON_MAX_BLOCKS, nblocks);
+  for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
+  nt->nblocks   = nblocks;
+  nt->block_spd = spd_last;
+  for (PetscInt b = 0; b < nblocks; b++) {
     PetscCall(PetscStrncpy(nt->block_name[b], names[b], sizeof nt->block_name[b]));
     PetscCall(PetscObjectReference((PetscObject)is[b]));
-    PetscCall(ISDestroy(&nt->block_is[b]));
     nt->block_is[b] = is[b];
   }
   PetscFunctionReturn(0);
@@ -1115,7 +1116,7 @@ PetscErrorCode FsiNewtonDestroy(FsiNewton *newton)
   if (nt->LS_gmres) SUNLinSolFree(nt->LS_gmres);
   PetscCall(MatDestroy(&nt->P));
   PetscCall(MatDestroy(&nt->block_held));
-  for (PetscInt b = 0; b < 2; b++) PetscCall(ISDestroy(&nt->block_is[b]));
+  for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   SUNMatDestroy(nt->A);
   N_VDestroy(nt->nu);
   N_VDestroy(nt->nuscale);
