@@ -12,7 +12,8 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
           partitioned explicit scheme; the FreeFem++ peer
           of the paper's staggered scheme (shared/peers/freefem, hmesh 5e-4, the same dt)
           when FreeFem++ is installed (apt-get install freefem++ libfreefem++); and the
-          default Newton with the one-LU solve (-newton_linear_solver direct)
+          default Newton with the one-LU solve (-newton_linear_solver direct) and with the flow
+          and the wall in one block (-block_wall joint; the case file separates them)
   fsi1    Turek-Hron FSI1 in time (cases/turek_hron_fsi1_ramp.opts, 30 steps) at about
           32 000 unknowns (-mesh_size_factor 0.85), default (the case's block linear solver) and
           exact Newton, and the default with the one-LU solve
@@ -22,7 +23,8 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
           smallest run's, the process's fixed part taken out, and also the plain fit); then
           the two largest steady FSI1 runs again with -newton_out_of_core (MUMPS's factors
           on disk) and with -newton_linear_solver direct (the one-LU solve), for memory
-  mpi     the paper case at -mesh_size_factor 0.5, 10 steps, on 1 and 2 MPI ranks
+  mpi     the paper case at -mesh_size_factor 0.5, 10 steps, on 1 and 2 MPI ranks, with the
+          case file's block solver and again with -block_wall joint
 
 usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--repeat N] [--out DIR] [--freefem DIR]"""
 import argparse
@@ -165,7 +167,8 @@ if 'paper' in sections:
                    lambda: stenofsi('paper, monolithic, exact Newton', 'paper.opts', ['-t_final', T] + EXACT),
                    lambda: stenofsi('paper, partitioned explicit', 'paper.opts', ['-t_final', T, '-scheme', 'partitioned', '-coupling', 'explicit']),
                    lambda: freefem('FreeFem++ peer (hmesh 5e-4)', 5e-4, a.steps),
-                   lambda: stenofsi('paper, monolithic, default Newton, -newton_linear_solver direct', 'paper.opts', ['-t_final', T, '-newton_linear_solver', 'direct'])])
+                   lambda: stenofsi('paper, monolithic, default Newton, -newton_linear_solver direct', 'paper.opts', ['-t_final', T, '-newton_linear_solver', 'direct']),
+                   lambda: stenofsi('paper, monolithic, default Newton, -block_wall joint', 'paper.opts', ['-t_final', T, '-block_wall', 'joint'])])
     print('## The paper case, %d steps of 0.01 s\n' % a.steps)
     table(rows, [('/ FreeFem++', rows[3]), ('/ partitioned', rows[2])])
     spreads(rows)
@@ -200,13 +203,14 @@ if 'size' in sections:
     print('## Memory: the steady FSI1, out of core and with the one-LU solve\n')
     table([r for r in rows if r])
 if 'mpi' in sections:
-    rows = [stenofsi('paper 0.5, %d rank%s' % (n, 's' if n > 1 else ''), 'paper.opts', ['-t_final', '0.1', '-mesh_size_factor', '0.5'], ranks=n) for n in (1, 2)]
     print('## MPI: the paper case at -mesh_size_factor 0.5, 10 steps\n')
-    table(rows)
-    if all(rows):
-        s1, s2 = rows[0]['summary'], rows[1]['summary']
-        print('speed-up %.2f (factorization %.2f, assembly %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
-            rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'],
-            s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
+    for label, opts in (('', []), (', -block_wall joint', ['-block_wall', 'joint'])):
+        rows = [stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '0.1', '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)]
+        table(rows)
+        if all(rows):
+            s1, s2 = rows[0]['summary'], rows[1]['summary']
+            print('speed-up %.2f (factorization %.2f, assembly %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
+                rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'],
+                s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
 if not a.out:
     shutil.rmtree(work, ignore_errors=True)

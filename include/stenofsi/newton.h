@@ -104,6 +104,12 @@ PetscErrorCode FsiNewtonSetReuse(FsiNewton newton, PetscBool reuse_factorization
  * which may still choose another factorization (-newton_fieldsplit_<name>_pc_type lu). */
 #define FSI_NEWTON_MAX_BLOCKS 3
 PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, PetscInt nblocks, const char *const names[], const IS is[], PetscBool spd_last);
+/* Three blocks only: when the sweep with the first two apart fails -- a linear solve fails,
+ * or needs more than FSI_NEWTON_MERGE_ITS FGMRES iterations (the coupling it leaves out is
+ * strong) -- the two become one block for the rest of the run (a failed solve is then
+ * repeated from its start, a slow one takes effect at the next solve).  Said on stdout. */
+#define FSI_NEWTON_MERGE_ITS 10
+PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton newton, PetscBool merge);
 /* The Jacobian's key: a factorization made under another key is not reused (the time
  * scheme's shift: a step of another size, a scheme's start-up step). */
 PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton newton, PetscReal key);

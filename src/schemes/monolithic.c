@@ -88,6 +88,8 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
       names[0] = "flow_wall", names[1] = "mesh", nblocks = 2;
     }
     PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
+    /* the wall apart is a bet on weak coupling: lost, the wall joins the flow */
+    if (nblocks == 3) PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
     for (PetscInt b = 0; b < nblocks; b++) PetscCall(ISDestroy(&is[b]));
   }
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));

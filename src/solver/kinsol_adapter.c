@@ -80,6 +80,9 @@ struct _n_FsiNewton {
   PetscReal         block_rtol;
   PetscBool         blocks_configured;
   PetscBool         block_spd;        /* block: the last block is SPD (Cholesky) */
+  PetscBool         block_merge;      /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
+  PetscBool         merge_pending;    /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
+  PetscBool         linear_failed;    /* block: a linear solve of this Newton solve failed */
   char              failed_block[48]; /* block: "the <name> block of " the failed factorization, or "" */
   PetscInt          gmres_maxl;
   PetscReal         gmres_eta;
@@ -328,6 +331,38 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
   PetscFunctionReturn(0);
 }
 
+/* block with FsiNewtonSetBlockMerge: the sweep over the first two blocks apart failed them
+ * (a linear solve failed, or needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations: the
+ * coupling the sweep leaves out is strong), so they become one block for the rest of the run,
+ * named "<first>_<second>", factored together.  The held factorizations go with the old split. */
+static PetscErrorCode MergeFirstBlocks(FsiNewton nt, const char *why)
+{
+  IS   merged;
+  char name[32];
+
+  PetscFunctionBeginUser;
+  PetscCall(ISExpand(nt->block_is[0], nt->block_is[1], &merged));
+  PetscCall(ISSort(merged));
+  PetscCall(PetscSNPrintf(name, sizeof name, "%s_%s", nt->block_name[0], nt->block_name[1]));
+  PetscCall(PetscPrintf(nt->comm, "%s: the block solver's sweep with the %s and %s blocks apart %s: they are one block (%s) from here\n", nt->name, nt->block_name[0], nt->block_name[1], why, name));
+  PetscCall(ISDestroy(&nt->block_is[0]));
+  PetscCall(ISDestroy(&nt->block_is[1]));
+  nt->block_is[0] = merged;
+  PetscCall(PetscStrncpy(nt->block_name[0], name, sizeof nt->block_name[0]));
+  for (PetscInt b = 1; b + 1 < nt->nblocks; b++) {
+    nt->block_is[b] = nt->block_is[b + 1];
+    PetscCall(PetscStrncpy(nt->block_name[b], nt->block_name[b + 1], sizeof nt->block_name[b]));
+  }
+  nt->block_is[--nt->nblocks] = NULL;
+  nt->block_merge = nt->merge_pending = PETSC_FALSE;
+  PetscCall(KSPReset(nt->ksp));
+  PetscCall(MatDestroy(&nt->block_held));
+  nt->blocks_configured = PETSC_FALSE;
+  nt->held              = PETSC_FALSE;
+  PetscCall(SetUpBlocks(nt));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
 {
   PC             pc;
@@ -394,7 +429,9 @@ static PetscErrorCode SolvePetsc(FsiNewton nt, Vec x, Vec b)
     PetscInt its;
     PetscCall(KSPGetIterationNumber(nt->ksp, &its));
     nt->result->linear_iterations += its;
+    if (nt->block_merge && its > FSI_NEWTON_MERGE_ITS) nt->merge_pending = PETSC_TRUE;
   }
+  if (nt->linear_solver == LINEAR_BLOCK && reason < 0) nt->linear_failed = PETSC_TRUE;
   PetscCheck(reason >= 0, nt->comm, PETSC_ERR_CONV_FAILED, "linear solve failed (KSP reason %s)", KSPConvergedReasons[reason]);
   PetscFunctionReturn(0);
 }
@@ -770,6 +807,14 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton nt, PetscBool merge)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(!merge || nt->nblocks == 3, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "merging the first two blocks needs three blocks (FsiNewtonSetBlocks first)");
+  nt->block_merge = merge;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton nt, PetscReal key)
 {
   PetscFunctionBeginUser;
@@ -1076,7 +1121,14 @@ PetscErrorCode FsiNewtonSolve(FsiNewton nt, Vec U, FsiNewtonResult *res)
   if (!nt->reuse_factorization) nt->held = PETSC_FALSE; /* each solve starts with a fresh Jacobian */
   const PetscBool reusing  = (PetscBool)(nt->max_setup_calls > 1 && nt->linear_solver != LINEAR_GMRES);
   const int       strategy = nt->globalization == 1 ? KIN_LINESEARCH : KIN_NONE;
+  if (nt->merge_pending) PetscCall(MergeFirstBlocks(nt, "needed more than " PetscStringize(FSI_NEWTON_MERGE_ITS) " FGMRES iterations"));
+  nt->linear_failed = PETSC_FALSE;
   PetscCall(Iterate(nt, U, strategy, PETSC_FALSE, FSI_NEWTON_REFRESH_EXACT, res));
+  if (!res->converged && nt->block_merge && nt->linear_failed) {
+    /* the sweep with the blocks apart is what failed: merged, the same solve again */
+    PetscCall(MergeFirstBlocks(nt, "failed a linear solve"));
+    PetscCall(Retry(nt, U, strategy, FSI_NEWTON_REFRESH_NONE_HELD, "the solve with the blocks apart", "the blocks merged", res));
+  }
   if (reusing && !res->converged && !res->initial_inadmissible) {
     /* a reused factorization may be what failed: exact Newton's own sequence from here */
     PetscCall(Retry(nt, U, strategy, FSI_NEWTON_REFRESH_RETRY, "the solve with a reused Jacobian", "a fresh Jacobian at every iteration", res));
