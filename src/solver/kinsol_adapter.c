@@ -308,8 +308,14 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
       for (PetscInt k = 0; k < 2; k++)
         if (!strncmp(names[i], whole[k], strlen(whole[k]))) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
     PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
-    PetscCheck(!bad[0], nt->comm, PETSC_ERR_USER_INPUT, "-%s does not reach -%s_linear_solver block's factorizations: give it to a block (-%s_fieldsplit_%s_%s or -%s_fieldsplit_%s_%s), or choose -%s_linear_solver direct", bad, nt->name, nt->name,
-               nt->block_name[0], bad + strlen(nt->name) + 1, nt->name, nt->block_name[nt->nblocks - 1], bad + strlen(nt->name) + 1, nt->name);
+    if (bad[0]) { /* the blocks' own spellings of it: -<name>_fieldsplit_<block>_<rest> */
+      char alternatives[512] = "";
+      for (PetscInt b = 0; b < nt->nblocks; b++) {
+        const size_t len = strlen(alternatives);
+        PetscCall(PetscSNPrintf(alternatives + len, sizeof alternatives - len, "%s-%s_fieldsplit_%s_%s", b == 0 ? "" : (b + 1 < nt->nblocks ? ", " : " or "), nt->name, nt->block_name[b], bad + strlen(nt->name) + 1));
+      }
+      SETERRQ(nt->comm, PETSC_ERR_USER_INPUT, "-%s does not reach -%s_linear_solver block's factorizations: give it to a block (%s), or choose -%s_linear_solver direct", bad, nt->name, alternatives, nt->name);
+    }
   }
   PetscCall(KSPSetType(nt->ksp, KSPFGMRES));
   PetscCall(KSPSetTolerances(nt->ksp, nt->block_rtol, 0.0, PETSC_DEFAULT, 50));
