@@ -54,7 +54,7 @@ static PetscErrorCode InertiaContext(FsiProblem prob, const char *scheme, unsign
 {
   const FsiMesh            mesh = prob->mesh;
   PetscReal                area = 0, rho_over_G = 0;
-  PetscInt                 n    = 0;
+  PetscInt                 n = 0;
   const FsiTimeDerivative *td;
   Vec                      W;
 
@@ -163,6 +163,36 @@ static PetscErrorCode CheckConfig(const Config *cfg)
     }
   for (PetscInt f = 0; f < FSI_NFIELDS; f++)
     if (prob->layout->active[f]) PetscCall(ISDestroy(&is[f]));
+
+  /* the linear extension's cached block (problem.h, ale_block): the Jacobian at a second state
+   * from the block integrated at the first is the one integrated afresh, entry for entry */
+  {
+    Mat       J2, J3;
+    PetscReal nd, n2;
+    PetscInt  nblocks = 0;
+    Vec       U2;
+    char      label[160];
+    PetscCall(PetscSNPrintf(label, sizeof label, "%s: the extension's block is cached (linear extension)", cfg->name));
+    CHECK_TRUE(label, prob->ale_block_index != NULL);
+    if (prob->ale_block_index) {
+      PetscCall(VecDuplicate(U, &U2));
+      PetscCall(RandomState(prob, &seed, U2));
+      PetscCall(FsiProblemCreateMatrix(prob, &J2));
+      PetscCall(FsiProblemCreateMatrix(prob, &J3));
+      PetscCall(FsiProblemJacobian(prob, &ctx, U2, J2));
+      for (PetscInt c = 0; c < prob->mesh->ncells; c++)
+        if (prob->ale_block_index[c] >= 0) prob->ale_block_ready[prob->ale_block_index[c]] = PETSC_FALSE, nblocks++;
+      PetscCall(FsiProblemJacobian(prob, &ctx, U2, J3));
+      PetscCall(MatNorm(J3, NORM_FROBENIUS, &n2));
+      PetscCall(MatAXPY(J3, -1.0, J2, SAME_NONZERO_PATTERN));
+      PetscCall(MatNorm(J3, NORM_FROBENIUS, &nd));
+      PetscCall(PetscSNPrintf(label, sizeof label, "%s: the Jacobian from the cached block (%" PetscInt_FMT " cells) against integrated afresh, |J_c - J|/|J|", cfg->name, nblocks));
+      CHECK_LE(label, nd / n2, 0.0);
+      PetscCall(MatDestroy(&J2));
+      PetscCall(MatDestroy(&J3));
+      PetscCall(VecDestroy(&U2));
+    }
+  }
 
   /* Taylor test in the Newton scaling */
   {

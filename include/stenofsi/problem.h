@@ -131,6 +131,13 @@ struct _n_FsiProblem {
   PetscReal  mu_point_time;   /* the time the coefficients are for (s) */
   FsiHistory history;         /* per-point history and time averages (history.h) */
   PetscReal *ale_cell_factor; /* [ncells] */
+  /* A linear extension's block (FsiAleIsLinear): the ALE rows of each owned fluid cell's
+   * Jacobian (FSI_VEC_SLOTS x FSI_VEC_SLOTS, the mesh displacement's columns; the others are
+   * structurally zero) do not depend on the state, so they are integrated at the cell's first
+   * Jacobian and copied into every later one (cells.c).  NULL for a nonlinear extension. */
+  PetscInt  *ale_block_index; /* [ncells] the cell's block, -1: none */
+  PetscReal *ale_block;       /* [nblocks][FSI_VEC_SLOTS * FSI_VEC_SLOTS] */
+  PetscBool *ale_block_ready; /* [nblocks] integrated */
 
   /* the Jacobian's coordinate pattern (assemble.c), shared by every matrix of the problem:
    * each element-matrix entry's place in the matrix's value array (one process), or the

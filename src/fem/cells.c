@@ -182,25 +182,43 @@ static void AleJacobian(FsiProblem prob, const FsiCell *cell, const FsiPointBasi
   FsiContractVectorRows(pb->wdet, &R, PETSC_FALSE, FSI_FLUID_XI_SLOT, FSI_MAX_SLOTS, pb, Ke + FSI_FLUID_XI_SLOT * FSI_MAX_SLOTS);
 }
 
-/* A fluid cell's Jacobian at one quadrature point (the same blocks as its residual). */
-static PetscErrorCode FluidPointJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscInt q, const FsiPointBasis *pb, PetscReal *Ke, PetscBool *ok)
+/* A fluid cell's Jacobian at one quadrature point (the same blocks as its residual); ale:
+ * the mesh extension's rows too (not when they come from the cell's cached block). */
+static PetscErrorCode FluidPointJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscInt q, const FsiPointBasis *pb, PetscBool ale, PetscReal *Ke, PetscBool *ok)
 {
   PetscFunctionBeginUser;
   if (ctx->mask.fluid) PetscCall(FluidMomentumJacobian(prob, ctx, cell, q, pb, Ke, ok));
-  if (*ok && ctx->mask.ale && cell->has_xi) AleJacobian(prob, cell, pb, Ke);
+  if (*ok && ale) AleJacobian(prob, cell, pb, Ke);
   PetscFunctionReturn(0);
 }
 
-/* The integrals of a fluid cell: its residual (Re, in mode) or its Jacobian (Ke), point by point. */
+/* The integrals of a fluid cell: its residual (Re, in mode) or its Jacobian (Ke), point by
+ * point.  A linear extension's rows of Ke are the cell's cached block once integrated
+ * (problem.h, ale_block): only the extension writes them, so the block is those rows' mesh
+ * displacement columns after the first integration, and copying it back gives every later
+ * Jacobian the same values, bit for bit. */
 static PetscErrorCode FluidCellIntegrals(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, FsiContractMode mode, PetscReal *Re, PetscReal *Ke, PetscBool *ok)
 {
+  const PetscBool ale    = (PetscBool)(Ke && ctx->mask.ale && cell->has_xi);
+  const PetscInt  block  = ale && prob->ale_block_index ? prob->ale_block_index[cell->cell] : -1;
+  const PetscBool cached = (PetscBool)(block >= 0 && prob->ale_block_ready[block]);
+
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   for (PetscInt q = 0; q < prob->tab.q.n && *ok; q++) {
     FsiPointBasis pb;
     *ok = FsiBasisAtQuadrature(&prob->tab, q, cell->X, &pb);
     if (*ok && Re) PetscCall(FluidPointResidual(prob, ctx, cell, q, &pb, mode, Re, ok));
-    if (*ok && Ke) PetscCall(FluidPointJacobian(prob, ctx, cell, q, &pb, Ke, ok));
+    if (*ok && Ke) PetscCall(FluidPointJacobian(prob, ctx, cell, q, &pb, (PetscBool)(ale && !cached), Ke, ok));
+  }
+  if (*ok && block >= 0) {
+    PetscReal *B = prob->ale_block + (size_t)block * FSI_VEC_SLOTS * FSI_VEC_SLOTS;
+    for (PetscInt r = 0; r < FSI_VEC_SLOTS; r++) {
+      PetscReal *row = Ke + (FSI_FLUID_XI_SLOT + r) * FSI_MAX_SLOTS + FSI_FLUID_XI_SLOT;
+      if (cached) PetscCall(PetscArraycpy(row, B + r * FSI_VEC_SLOTS, FSI_VEC_SLOTS));
+      else PetscCall(PetscArraycpy(B + r * FSI_VEC_SLOTS, row, FSI_VEC_SLOTS));
+    }
+    prob->ale_block_ready[block] = PETSC_TRUE;
   }
   PetscFunctionReturn(0);
 }
@@ -216,7 +234,8 @@ static void SolidPoint(const FsiPointBasis *pb, const PetscReal xi[FSI_P2_NB][FS
     for (PetscInt i = 0; i < FSI_DIM; i++) pt->xi_tt[i] = 0;
 }
 
-PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re)
+PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t,
+                               FsiContractMode mode, PetscReal *Re)
 {
   for (PetscInt k = 0; k < tab->q.n; k++) {
     FsiPointBasis pb;
