@@ -157,8 +157,8 @@ static PetscBool ReadLater(const char *name)
 }
 
 /* Options a case file may set for a scheme it is not run with (cases/paper.opts chooses the
- * monolithic Newton's linear solver, -block_wall and the refresh's contraction; run with -scheme partitioned, nothing reads them).  The
- * scheme that uses them reads and checks them. */
+ * monolithic Newton's linear solver, -block_wall and the refresh's contraction; run with
+ * -scheme partitioned, nothing reads them).  The scheme that uses them reads and checks them. */
 static PetscBool OfAnotherScheme(const char *name)
 {
   static const char *names[] = {"newton_linear_solver", "block_wall", "newton_refresh_contraction", NULL};

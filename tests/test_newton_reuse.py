@@ -19,9 +19,10 @@ exact Newton (-newton_max_setup_calls 1), and its refresh rules must fire when t
    A block whose factorization fails fails the step as a failed LU of the whole does.
    The same with the wall in a block of its own (-block_wall separate: the flow, the wall,
    the mesh's interior; the paper case file's choice): three blocks, the same results to
-   10 rtol, no more factorizations.  And where the wall's feedback on the flow is strong (a
-   wall 1e6 times softer, dt 1e-3: the sweep with the wall apart fails FGMRES) the wall joins
-   the flow and the run completes, with the joint run's results to 10 rtol.
+   10 rtol, no more factorizations.  And where the wall's feedback on the flow is strong the
+   wall joins the flow and the run completes, with the joint run's results to 10 rtol: by
+   both triggers, a failed linear solve (a wall 1e6 times softer, dt 1e-3: FGMRES fails) and
+   a slow one (1e5 times softer: more than FSI_NEWTON_MERGE_ITS = 10 FGMRES iterations).
 4. After each checkpoint (-checkpoint_every 5: steps 5, 10, 15, 20) the next step starts
    with a fresh factorization, as a restart would: none_held = 1 + 4.
 usage: test_newton_reuse.py STENOFSI SOURCE_DIR WORK_DIR"""
@@ -101,17 +102,19 @@ check('no solve needed the exact retry here', s_def['newton']['retried_exact'] =
 for wall, nsplits in (('joint', 2), ('separate', 3)):
     s_bl, rows_bl = run('block_' + wall, ['-newton_linear_solver', 'block', '-block_wall', wall, '-newton_ksp_view', '::ascii_info'])
     splits = set(re.findall(r'total splits = (\d+)', last_stdout))
-    check('block solver (-block_wall %s): %d blocks' % (wall, nsplits), splits == {str(nsplits)}, str(splits))
+    check('block solver (-block_wall %s): %d blocks throughout, never merged' % (wall, nsplits), splits == {str(nsplits)} and 'one block' not in last_stdout, str(splits))
     worst, where = largest_difference(rows_bl, rows_ex)
     check('block solver (-block_wall %s) against exact Newton: every series value within 10 rtol of its scale' % wall, len(rows_bl) == 22 and worst <= 10 * RTOL, '%d rows, %.2e at %s' % (len(rows_bl), worst, where))
     check('block solver (-block_wall %s): no more factorizations than the direct default, no exact retry' % wall, s_bl['factorizations'] <= f_def and s_bl['newton']['retried_exact'] == 0, '%d against %d' % (s_bl['factorizations'], f_def))
 
-SOFT = ['-t_final', '0.01', '-dt', '1e-3', '-dt_min', '1e-3', '-solid_C0', '1.1', '-solid_C1', '1.0', '-solid_C2', '1.1', '-newton_linear_solver', 'block']
-s_sj, rows_sj = run('soft_joint', SOFT + ['-block_wall', 'joint'])
-s_ss, rows_ss = run('soft_separate', SOFT + ['-block_wall', 'separate'])
-check('a soft wall with the wall apart: the sweep fails and the wall joins the flow (said on stdout)', 'they are one block (flow_wall) from here' in last_stdout, last_stdout.strip()[-300:])
-worst, where = largest_difference(rows_ss, rows_sj)
-check('... and the run completes with the joint run\'s results within 10 rtol of their scale', len(rows_ss) == len(rows_sj) == 11 and worst <= 10 * RTOL, '%d and %d rows, %.2e at %s' % (len(rows_ss), len(rows_sj), worst, where))
+for factor, trigger in ((1e-6, 'failed a linear solve'), (1e-5, 'needed more than 10 FGMRES iterations')):
+    SOFT = ['-t_final', '0.01', '-dt', '1e-3', '-dt_min', '1e-3', '-newton_linear_solver', 'block',
+            '-solid_C0', '%g' % (1.1e6 * factor), '-solid_C1', '%g' % (1.0e6 * factor), '-solid_C2', '%g' % (1.1e6 * factor)]
+    s_sj, rows_sj = run('soft_joint', SOFT + ['-block_wall', 'joint'])
+    s_ss, rows_ss = run('soft_separate', SOFT + ['-block_wall', 'separate'])
+    check('a wall %g times as stiff, apart: the sweep %s and the wall joins the flow (said on stdout)' % (factor, trigger), ('%s: they are one block (flow_wall) from here' % trigger) in last_stdout, last_stdout.strip()[-300:])
+    worst, where = largest_difference(rows_ss, rows_sj)
+    check('... and the run completes with the joint run\'s results within 10 rtol of their scale', len(rows_ss) == len(rows_sj) == 11 and worst <= 10 * RTOL, '%d and %d rows, %.2e at %s' % (len(rows_ss), len(rows_sj), worst, where))
 
 # a block whose factorization fails (MUMPS allowed 1 MB of working memory) fails the step,
 # named in the reason,

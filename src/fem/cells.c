@@ -234,8 +234,7 @@ static void SolidPoint(const FsiPointBasis *pb, const PetscReal xi[FSI_P2_NB][FS
     for (PetscInt i = 0; i < FSI_DIM; i++) pt->xi_tt[i] = 0;
 }
 
-PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t,
-                               FsiContractMode mode, PetscReal *Re)
+PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re)
 {
   for (PetscInt k = 0; k < tab->q.n; k++) {
     FsiPointBasis pb;

@@ -17,30 +17,30 @@ PetscErrorCode FsiProblemCreate(MPI_Comm comm, FsiMesh mesh, FsiProblem *prob_ou
   prob->quadrature_degree = 5;
   prob->fd_relative_step  = 1e-6;
   /* defaults: the paper's blood (paper-case.md) */
-  prob->visc                   = (FsiViscosityParams){.kind           = FSI_VISCOSITY_CARREAU,
-                                                      .mu             = 0.00345,
-                                                      .mu0            = 0.056,
-                                                      .mu_inf         = 0.00345,
-                                                      .lambda         = 3.313,
-                                                      .n              = 0.3568,
-                                                      .shift_rate     = 1e-3,
-                                                      .shift_exponent = 0.2,
-                                                      .mu_hat_first   = 0.056,
-                                                      .mu_hat_start   = 0.035,
-                                                      .window         = 5,
-                                                      /* Carreau-Yasuda: the blood fit used by Abraham, Behr & Heinkenschloss 2005 and Boyd, Buick & Green 2007; Cross: Cho and Kensey 1991 */
-                                                      .cy_mu0       = 0.056,
-                                                      .cy_mu_inf    = 0.00345,
-                                                      .cy_lambda    = 1.902,
-                                                      .cy_n         = 0.22,
-                                                      .cy_a         = 1.25,
-                                                      .cross_mu0    = 0.0364,
-                                                      .cross_mu_inf = 0.0035,
-                                                      .cross_lambda = 0.38,
-                                                      .cross_m      = 1.45};
-  prob->fluid                  = (FsiFluidParams){.rho = 1056, .visc = &prob->visc};
-  prob->inlet                  = (FsiInlet){.waveform = FSI_WAVEFORM_PAPER, .peak = 0.05, .period = 1.0, .ramp_time = 1.0};
-  prob->ale                    = (FsiAleParams){.stiffening = FSI_ALE_UNIFORM, .exponent = 1.0};
+  prob->visc  = (FsiViscosityParams){.kind           = FSI_VISCOSITY_CARREAU,
+                                     .mu             = 0.00345,
+                                     .mu0            = 0.056,
+                                     .mu_inf         = 0.00345,
+                                     .lambda         = 3.313,
+                                     .n              = 0.3568,
+                                     .shift_rate     = 1e-3,
+                                     .shift_exponent = 0.2,
+                                     .mu_hat_first   = 0.056,
+                                     .mu_hat_start   = 0.035,
+                                     .window         = 5,
+                                     /* Carreau-Yasuda: the blood fit used by Abraham, Behr & Heinkenschloss 2005 and Boyd, Buick & Green 2007; Cross: Cho and Kensey 1991 */
+                                     .cy_mu0       = 0.056,
+                                     .cy_mu_inf    = 0.00345,
+                                     .cy_lambda    = 1.902,
+                                     .cy_n         = 0.22,
+                                     .cy_a         = 1.25,
+                                     .cross_mu0    = 0.0364,
+                                     .cross_mu_inf = 0.0035,
+                                     .cross_lambda = 0.38,
+                                     .cross_m      = 1.45};
+  prob->fluid = (FsiFluidParams){.rho = 1056, .visc = &prob->visc};
+  prob->inlet = (FsiInlet){.waveform = FSI_WAVEFORM_PAPER, .peak = 0.05, .period = 1.0, .ramp_time = 1.0};
+  prob->ale   = (FsiAleParams){.stiffening = FSI_ALE_UNIFORM, .exponent = 1.0};
   prob->last_inadmissible_cell = -1;
   PetscCall(PetscMalloc1(mesh->nregions, &prob->solid));
   PetscCall(PetscCalloc1(mesh->nregions, &prob->region_incompressible));
@@ -125,9 +125,7 @@ PetscErrorCode FsiProblemSetFromOptions(FsiProblem prob)
   PetscOptionsBegin(prob->comm, NULL, "Blood flow", NULL);
   PetscCall(PetscOptionsReal("-fluid_rho", "blood density [kg/m^3]", NULL, prob->fluid.rho, &prob->fluid.rho, NULL));
   PetscCall(PetscOptionsReal("-fluid_pressure_penalty", "small penalty eps on the fluid pressure, - int eps p q [1/(Pa s)]; 0 = off", NULL, prob->fluid.pressure_penalty, &prob->fluid.pressure_penalty, NULL));
-  PetscCall(PetscOptionsEList(
-    "-inlet_waveform", "inflow waveform U(t): paper (U_peak sin^2(2 pi t/T) in the first half period), constant, ramp (cosine ramp to U_peak over -inlet_ramp_time), or smooth_ramp (that ramp squared: its rate of acceleration also starts from zero)",
-    NULL, FsiWaveforms, 4, FsiWaveforms[waveform], &waveform, NULL));
+  PetscCall(PetscOptionsEList("-inlet_waveform", "inflow waveform U(t): paper (U_peak sin^2(2 pi t/T) in the first half period), constant, ramp (cosine ramp to U_peak over -inlet_ramp_time), or smooth_ramp (that ramp squared: its rate of acceleration also starts from zero)", NULL, FsiWaveforms, 4, FsiWaveforms[waveform], &waveform, NULL));
   prob->inlet.waveform = (FsiWaveform)waveform;
   PetscCall(PetscOptionsReal("-inlet_peak", "peak of the parabolic inlet profile, U_peak [m/s]", NULL, prob->inlet.peak, &prob->inlet.peak, NULL));
   PetscCall(PetscOptionsReal("-inlet_period", "period T of the paper waveform [s]", NULL, prob->inlet.period, &prob->inlet.period, NULL));

@@ -66,30 +66,28 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
      * flow and the wall, in one block or two), then the mesh's interior (its harmonic
      * extension couples to the rest only through the interface's displacement and the
      * flow's dependence on the mesh) */
-    const FsiField xi[] = {FSI_FIELD_XI}, wall_fields[] = {FSI_FIELD_XI, FSI_FIELD_PHS};
-    IS             is[3], rest;
-    PetscInt       nblocks = 0, nwall = 0;
-    const char    *names[3];
+    const FsiField  xi[] = {FSI_FIELD_XI}, wall_fields[] = {FSI_FIELD_XI, FSI_FIELD_PHS};
+    const PetscBool separate = (PetscBool)(wall_block == WALL_BLOCK_SEPARATE);
+    const char     *names[3] = {separate ? "flow" : "flow_wall", separate ? "wall" : "mesh", "mesh"};
+    const PetscInt  nblocks  = separate ? 3 : 2;
+    IS              is[3], mesh, not_flow;
     /* the mesh's free unknowns: its constrained ones go with the flow and wall, so that the
      * mesh block is the extension's stiffness, symmetric like the extension itself */
-    PetscCall(FsiLayoutCreateFreeFieldIS(prob->layout, 1, xi, 1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID, &is[2]));
-    if (wall_block == WALL_BLOCK_SEPARATE) {
+    PetscCall(FsiLayoutCreateFreeFieldIS(prob->layout, 1, xi, 1 << FSI_REGION_FLUID, 1 << FSI_REGION_SOLID, &mesh));
+    if (separate) { /* the wall: its displacement (the interface's included) and pressure */
+      PetscInt nwall;
       PetscCall(FsiLayoutCreateFieldIS(prob->layout, 2, wall_fields, 1 << FSI_REGION_SOLID, 0, &is[1]));
       PetscCall(ISGetSize(is[1], &nwall));
       PetscCheck(nwall > 0, prob->comm, PETSC_ERR_USER_INPUT, "-block_wall separate: the mesh has no wall");
-      PetscCall(ISExpand(is[1], is[2], &rest));
-      PetscCall(ISSort(rest));
-      PetscCall(ISComplement(rest, prob->layout->rstart, prob->layout->rend, &is[0]));
-      PetscCall(ISDestroy(&rest));
-      names[0] = "flow", names[1] = "wall", names[2] = "mesh", nblocks = 3;
-    } else {
-      PetscCall(ISComplement(is[2], prob->layout->rstart, prob->layout->rend, &is[0]));
-      is[1]    = is[2];
-      names[0] = "flow_wall", names[1] = "mesh", nblocks = 2;
-    }
+      PetscCall(ISExpand(is[1], mesh, &not_flow));
+      PetscCall(ISSort(not_flow));
+    } else PetscCall(PetscObjectReference((PetscObject)(not_flow = mesh)));
+    PetscCall(ISComplement(not_flow, prob->layout->rstart, prob->layout->rend, &is[0]));
+    PetscCall(ISDestroy(&not_flow));
+    is[nblocks - 1] = mesh;
     PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
     /* the wall apart is a bet on weak coupling: lost, the wall joins the flow */
-    if (nblocks == 3) PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
+    if (separate) PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
     for (PetscInt b = 0; b < nblocks; b++) PetscCall(ISDestroy(&is[b]));
   }
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));
