@@ -23,6 +23,11 @@ exact Newton (-newton_max_setup_calls 1), and its refresh rules must fire when t
    wall joins the flow and the run completes, with the joint run's results to 10 rtol: by
    both triggers, a failed linear solve (a wall 1e6 times softer, dt 1e-3: FGMRES fails) and
    a slow one (1e5 times softer: more than FSI_NEWTON_MERGE_ITS = 10 FGMRES iterations).
+   The wall apart is lagged by default (-block_wall_lag): its factorization kept through the
+   contraction refreshes -- wall LUs at the first step and the shorter last one (its key),
+   the results of exact Newton to 10 rtol --
+   and factored again when a solve needs more FGMRES iterations than the first after its
+   factorization (a wall 3e-5 times as stiff).
 4. After each checkpoint (-checkpoint_every 5: steps 5, 10, 15, 20) the next step starts
    with a fresh factorization, as a restart would: none_held = 1 + 4.
 usage: test_newton_reuse.py STENOFSI SOURCE_DIR WORK_DIR"""
@@ -106,6 +111,42 @@ for wall, nsplits in (('joint', 2), ('separate', 3)):
     worst, where = largest_difference(rows_bl, rows_ex)
     check('block solver (-block_wall %s) against exact Newton: every series value within 10 rtol of its scale' % wall, len(rows_bl) == 22 and worst <= 10 * RTOL, '%d rows, %.2e at %s' % (len(rows_bl), worst, where))
     check('block solver (-block_wall %s): no more factorizations than the direct default, no exact retry' % wall, s_bl['factorizations'] <= f_def and s_bl['newton']['retried_exact'] == 0, '%d against %d' % (s_bl['factorizations'], f_def))
+
+
+def lu_count(stdout):
+    """Numeric LU factorizations of the run (-log_view's MatLUFactorNum: the blocks', not the mesh's Cholesky)."""
+    m = re.search(r'^MatLUFactorNum\s+(\d+)', stdout, re.M)
+    return int(m.group(1)) if m else -1
+
+
+# the wall's block lagged (-block_wall_lag, the default with -block_wall separate): its
+# factorization is kept through the contraction refreshes, so the run makes fewer LUs than
+# two a refresh (flow and wall), with the results of exact Newton; and a wall soft enough
+# that the kept factorization costs FGMRES iterations (3e-5 times as stiff) is factored
+# again, more than once, with the results of the run that never lags it
+s_lag, rows_lag = run('lag', ['-newton_linear_solver', 'block', '-block_wall', 'separate', '-log_view'])
+lu_lag = lu_count(last_stdout)
+chol = re.search(r'^MatCholFctrNum\s+(\d+)', last_stdout, re.M)
+check('the mesh block (the linear extension\'s: constant) is extracted and factored once, by Cholesky', chol and chol.group(1) == '1', chol.group(0) if chol else 'no Cholesky in -log_view')
+s_nolag, _ = run('nolag', ['-newton_linear_solver', 'block', '-block_wall', 'separate', '-block_wall_lag', 'false', '-log_view'])
+lu_nolag = lu_count(last_stdout)
+worst, where = largest_difference(rows_lag, rows_ex)
+by_lag = s_lag['factorizations_by']
+fresh = sum(n for why, n in by_lag.items() if why not in ('contraction', 'age'))  # these refactor the wall too
+wall_lus = lu_lag - s_lag['factorizations']
+check('the wall lagged: the same refreshes; the wall factored at the refreshes not of a contraction, and at most a quarter of the others (two LUs a refresh without the lag); results within 10 rtol of exact Newton',
+      s_lag['factorizations'] == s_nolag['factorizations'] and lu_nolag == 2 * s_nolag['factorizations'] and fresh <= wall_lus <= fresh + s_lag['factorizations'] // 4 and worst <= 10 * RTOL,
+      'refreshes %d and %d (%s), wall LUs %d lagged, LUs %d not; %.2e at %s' % (s_lag['factorizations'], s_nolag['factorizations'], by_lag, wall_lus, lu_nolag, worst, where))
+SOFTER = ['-t_final', '0.1', '-newton_linear_solver', 'block', '-block_wall', 'separate', '-log_view'] + \
+    ['-solid_C%d' % k + ' %g' % (c * 3e-5) for k, c in ((0, 1.1e6), (1, 1.0e6), (2, 1.1e6))]
+SOFTER = [w for o in SOFTER for w in o.split(' ')]
+s_sl, rows_sl = run('soft_lag', SOFTER)
+lu_sl, stdout_sl = lu_count(last_stdout), last_stdout
+s_sn, rows_sn = run('soft_nolag', SOFTER + ['-block_wall_lag', 'false'])
+worst, where = largest_difference(rows_sl, rows_sn)
+check('a wall 3e-5 times as stiff, lagged: its solves slow down and it is factored again (more wall LUs than the first), never merged, the results of the run without the lag within 10 rtol',
+      lu_sl > s_sl['factorizations'] + 1 and 'one block' not in stdout_sl and len(rows_sl) == len(rows_sn) == 11 and worst <= 10 * RTOL,
+      'LUs %d for %d refreshes; %d and %d rows, %.2e at %s' % (lu_sl, s_sl['factorizations'], len(rows_sl), len(rows_sn), worst, where))
 
 for factor, trigger in ((1e-6, 'failed a linear solve'), (1e-5, 'needed more than 10 FGMRES iterations')):
     SOFT = ['-t_final', '0.01', '-dt', '1e-3', '-dt_min', '1e-3', '-newton_linear_solver', 'block',

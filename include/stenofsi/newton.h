@@ -110,6 +110,14 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, PetscInt nblocks, const char
  * repeated from its start, a slow one takes effect at the next solve).  Said on stdout. */
 #define FSI_NEWTON_MERGE_ITS 10
 PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton newton, PetscBool merge);
+/* A block other than the last whose factorization is lagged: kept through the refreshes that
+ * the Newton's progress asks for (a contraction, an age), since the sweep only approximates
+ * the Jacobian anyway and FGMRES corrects it.  It is factored again at any other refresh
+ * (exact Newton, a new key, a retry, nothing held), and at the next refresh after a solve
+ * with its older factorization failed or needed more FGMRES iterations than the first solve
+ * after its last factorization (that solve is then not counted for a merge).  For
+ * a block that hardly changes (the monolithic scheme's wall at the paper's stiffness). */
+PetscErrorCode FsiNewtonSetBlockLag(FsiNewton newton, const char *name, PetscBool lag);
 /* The Jacobian's key: a factorization made under another key is not reused (the time
  * scheme's shift: a step of another size, a scheme's start-up step). */
 PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton newton, PetscReal key);

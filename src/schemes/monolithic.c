@@ -52,13 +52,15 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
   PetscCall(FsiLayoutCreateGlobalVector(prob->layout, &m->U_prev));
   PetscCall(FsiNewtonCreate(prob->comm, m->uscale, m->J, FsiProblemResidualCallback, FsiProblemJacobianCallback, FsiProblemMatrixCallback, &m->solve, &prob->timers, &m->newton));
   PetscCall(FsiNewtonSetReuse(m->newton, PETSC_TRUE, 10, 0.1));
-  PetscInt wall_block = (PetscInt)WALL_BLOCK_JOINT;
+  PetscInt  wall_block = (PetscInt)WALL_BLOCK_JOINT;
+  PetscBool wall_lag   = PETSC_TRUE;
   PetscOptionsBegin(prob->comm, NULL, "Monolithic scheme", NULL);
   PetscCall(PetscOptionsEList("-predictor", "initial guess of each step: previous (the last state) or linear (extrapolated from the last two)", NULL, Predictors, 2, Predictors[pred], &pred, NULL));
   PetscCall(PetscOptionsEList(
     "-block_wall",
     "-newton_linear_solver block: the wall's unknowns (its displacement and hydrostatic pressure) joint (one block with the flow: the sweep keeps the fluid-wall coupling, for strong added mass) or separate (a block of their own between the flow and the mesh: two smaller factorizations, the coupling left to FGMRES)",
     NULL, WallBlocks, 2, WallBlocks[wall_block], &wall_block, NULL));
+  PetscCall(PetscOptionsBool("-block_wall_lag", "-block_wall separate: keep the wall block's factorization through the Jacobian refreshes of a slow contraction or an age, while its solves need no more FGMRES iterations (the wall's Jacobian hardly changes when it moves by nanometres) [-]", NULL, wall_lag, &wall_lag, NULL));
   PetscOptionsEnd();
   m->predictor = (Predictor)pred;
   if (prob->layout->active[FSI_FIELD_XI] && prob->layout->active[FSI_FIELD_V]) {
@@ -88,6 +90,7 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
     PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
     /* the wall apart is a bet on weak coupling: lost, the wall joins the flow */
     if (separate) PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
+    if (separate) PetscCall(FsiNewtonSetBlockLag(m->newton, "wall", wall_lag));
     for (PetscInt b = 0; b < nblocks; b++) PetscCall(ISDestroy(&is[b]));
   }
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));

@@ -76,12 +76,21 @@ struct _n_FsiNewton {
   PetscInt          nblocks;       /* block: the blocks' number, names and unknowns */
   char              block_name[FSI_NEWTON_MAX_BLOCKS][32];
   IS                block_is[FSI_NEWTON_MAX_BLOCKS];
-  Mat               block_held; /* block: the last block's matrix of its held factorization */
+  Mat               block_held;     /* block: the last block's matrix of its held factorization */
+  Mat               block_constant; /* block, spd_last: the last block, extracted once and handed to the split */
+  PetscBool         constant_factored; /* block, spd_last: its factorization is held */
+  PetscObjectState  block_nzstate;     /* block: the Jacobian's nonzero pattern the split's blocks were made for */
   PetscReal         block_rtol;
   PetscBool         blocks_configured;
   PetscBool         block_spd;        /* block: the last block is SPD (Cholesky) */
   PetscBool         block_merge;      /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
   PetscBool         merge_pending;    /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
+  PetscBool         block_lagged[FSI_NEWTON_MAX_BLOCKS]; /* block: its factorization is kept through refreshes (FsiNewtonSetBlockLag) */
+  PetscBool         keep_lagged;                         /* block: this factorization keeps the lagged blocks' */
+  PetscBool         lag_in_use;                          /* block: the held sweep uses a lagged block's older factorization */
+  PetscBool         lag_stale;                           /* block: that made a solve slow or fail: the next factorization refreshes it */
+  PetscInt          lag_its_ref;                         /* block: FGMRES iterations of the first solve after the lagged blocks' factorization (-1: none yet) */
+  FsiNewtonRefreshReason pending_why;                    /* the reason of the next factorization (Iterate) */
   PetscBool         linear_failed;    /* block: a linear solve of this Newton solve failed */
   char              failed_block[48]; /* block: "the <name> block of " the failed factorization, or "" */
   PetscInt          gmres_maxl;
@@ -267,25 +276,74 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
     }
     nt->blocks_configured = PETSC_TRUE;
   }
+  nt->lag_in_use = PETSC_FALSE;
   for (PetscInt b = 0; b < nt->nblocks && *reason == PC_NOERROR; b++) {
     PC        pcb;
     Mat       A;
     PetscBool same = PETSC_FALSE;
     PetscCall(KSPGetPC(sub[b], &pcb));
     PetscCall(KSPGetOperators(sub[b], &A, NULL));
-    if (b == last && nt->block_held) PetscCall(MatEqual(A, nt->block_held, &same));
+    if (b == last && nt->block_spd) same = nt->constant_factored;
+    else if (b == last && nt->block_held) PetscCall(MatEqual(A, nt->block_held, &same));
+    if (b != last && nt->block_lagged[b] && nt->keep_lagged) same = nt->lag_in_use = PETSC_TRUE;
     PetscCall(PCSetReusePreconditioner(pcb, same));
     PetscCall(SetOutOfCore(nt, pcb));
     PetscCall(KSPSetUp(sub[b]));
     PetscCall(PCGetFailedReasonRank(pcb, reason));
     PetscCall(WorstReason(nt->comm, reason)); /* every rank stops at the same block: the next one's factorization is collective */
     if (*reason != PC_NOERROR) PetscCall(PetscSNPrintf(nt->failed_block, sizeof nt->failed_block, "the %s block of ", nt->block_name[b]));
-    if (b == last && !same && *reason == PC_NOERROR) {
+    if (b == last && nt->block_spd && *reason == PC_NOERROR) nt->constant_factored = PETSC_TRUE;
+    else if (b == last && !same && *reason == PC_NOERROR) {
       if (nt->block_held) PetscCall(MatCopy(A, nt->block_held, SAME_NONZERO_PATTERN));
       else PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &nt->block_held));
     }
   }
+  if (!nt->lag_in_use) { /* the lagged blocks factored afresh: their reference solve comes next */
+    nt->lag_stale   = PETSC_FALSE;
+    nt->lag_its_ref = -1;
+  }
   PetscCall(PetscFree(sub));
+  PetscFunctionReturn(0);
+}
+
+/* block: the blocks the split is not to extract again from M (PETSc's PCFIELDSPLIT takes a
+ * matrix composed on a split's IS as "pmat" instead of extracting it): the constant last
+ * block (spd_last), extracted here once, and a lagged block whose factorization this refresh
+ * keeps.  A lagged block keeps it through the refreshes that the Newton's own progress asks
+ * for (a slow contraction, an age): the sweep only approximates the Jacobian anyway, and what
+ * an older block costs is FGMRES iterations, which SolvePetsc watches.  Any other refresh
+ * (exact Newton, a new key, a retry, nothing held) and a lagged block that made a solve slow
+ * refactor it. */
+static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
+{
+  const PetscInt   last = nt->nblocks - 1;
+  PetscObjectState nzstate;
+
+  PetscFunctionBeginUser;
+  /* a composed block survives only a re-extraction of the same pattern (PCFIELDSPLIT drops
+   * its blocks on a new pattern): the Jacobian's is fixed at creation */
+  PetscCall(MatGetNonzeroState(M, &nzstate));
+  if (!nt->block_nzstate) nt->block_nzstate = nzstate;
+  PetscCheck(nzstate == nt->block_nzstate, nt->comm, PETSC_ERR_PLIB, "the Jacobian's nonzero pattern changed under the block solver");
+  if (nt->block_spd && !nt->block_constant) {
+    PetscCall(MatCreateSubMatrix(M, nt->block_is[last], nt->block_is[last], MAT_INITIAL_MATRIX, &nt->block_constant));
+    PetscCall(PetscObjectCompose((PetscObject)nt->block_is[last], "pmat", (PetscObject)nt->block_constant));
+  }
+  nt->keep_lagged = (PetscBool)((nt->pending_why == FSI_NEWTON_REFRESH_CONTRACTION || nt->pending_why == FSI_NEWTON_REFRESH_AGE) && nt->held && nt->blocks_configured && !nt->lag_stale);
+  for (PetscInt b = 0; b < last; b++) {
+    Mat A = NULL;
+    if (!nt->block_lagged[b]) continue;
+    if (nt->keep_lagged) { /* the split's own block matrix, as it was at the lagged factorization */
+      KSP     *sub;
+      PetscInt nsub;
+      PC       pc;
+      PetscCall(KSPGetPC(nt->ksp, &pc));
+      PetscCall(PCFieldSplitGetSubKSP(pc, &nsub, &sub));
+      PetscCall(KSPGetOperators(sub[b], &A, NULL));
+      PetscCall(PetscFree(sub));
+    }
+    PetscCall(PetscObjectCompose((PetscObject)nt->block_is[b], "pmat", (PetscObject)A));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -355,16 +413,20 @@ static PetscErrorCode MergeFirstBlocks(FsiNewton nt, const char *why)
   PetscCall(ISDestroy(&nt->block_is[1]));
   nt->block_is[0] = merged;
   PetscCall(PetscStrncpy(nt->block_name[0], name, sizeof nt->block_name[0]));
+  nt->block_lagged[0] = PETSC_FALSE; /* the merged block holds the coupling: factored at every refresh */
   for (PetscInt b = 1; b + 1 < nt->nblocks; b++) {
-    nt->block_is[b] = nt->block_is[b + 1];
+    nt->block_is[b]     = nt->block_is[b + 1];
+    nt->block_lagged[b] = nt->block_lagged[b + 1];
     PetscCall(PetscStrncpy(nt->block_name[b], nt->block_name[b + 1], sizeof nt->block_name[b]));
   }
   nt->block_is[--nt->nblocks] = NULL;
+  nt->block_lagged[nt->nblocks] = PETSC_FALSE;
+  nt->lag_in_use = nt->lag_stale = PETSC_FALSE;
   nt->block_merge = nt->merge_pending = PETSC_FALSE;
   PetscCall(KSPReset(nt->ksp));
   PetscCall(MatDestroy(&nt->block_held));
-  nt->blocks_configured = PETSC_FALSE;
-  nt->held              = PETSC_FALSE;
+  nt->constant_factored = nt->blocks_configured = PETSC_FALSE;
+  nt->held                                      = PETSC_FALSE;
   PetscCall(SetUpBlocks(nt));
   PetscFunctionReturn(0);
 }
@@ -388,6 +450,7 @@ static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
   PetscCall(PCSetReusePreconditioner(pc, PETSC_FALSE));
   PetscCall(KSPSetOperators(nt->ksp, M, M));
   if (nt->linear_solver != LINEAR_BLOCK) PetscCall(SetOutOfCore(nt, pc));
+  else PetscCall(ComposeBlocks(nt, M));
   PetscCall(KSPSetUp(nt->ksp));
   PetscCall(PCSetReusePreconditioner(pc, PETSC_TRUE));
   PetscCall(PCGetFailedReasonRank(pc, &reason));
@@ -407,7 +470,7 @@ static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
   if (failed) PetscCall(KSPReset(nt->ksp));
   if (failed && nt->linear_solver == LINEAR_BLOCK) { /* the reset dropped the split's blocks and the mesh block's factorization too */
     PetscCall(MatDestroy(&nt->block_held));
-    nt->blocks_configured = PETSC_FALSE;
+    nt->constant_factored = nt->blocks_configured = PETSC_FALSE;
     PetscCall(SetUpBlocks(nt));
   }
   PetscCheck(!failed, nt->comm, PETSC_ERR_CONV_FAILED, "LU factorization of %sthe Jacobian failed (%s)", nt->failed_block, PCFailedReasons[reason]);
@@ -435,9 +498,13 @@ static PetscErrorCode SolvePetsc(FsiNewton nt, Vec x, Vec b)
     PetscInt its;
     PetscCall(KSPGetIterationNumber(nt->ksp, &its));
     nt->result->linear_iterations += its;
-    if (nt->block_merge && its > FSI_NEWTON_MERGE_ITS) nt->merge_pending = PETSC_TRUE;
+    if (!nt->lag_in_use && nt->lag_its_ref < 0) nt->lag_its_ref = its;
+    /* a lagged block's older factorization that costs iterations is refreshed before the
+     * sweep is judged: the merge is decided on fresh blocks */
+    if (nt->lag_in_use && (reason < 0 || its > nt->lag_its_ref)) nt->lag_stale = PETSC_TRUE;
+    else if (nt->block_merge && its > FSI_NEWTON_MERGE_ITS) nt->merge_pending = PETSC_TRUE;
   }
-  if (nt->linear_solver == LINEAR_BLOCK && reason < 0) nt->linear_failed = PETSC_TRUE;
+  if (nt->linear_solver == LINEAR_BLOCK && reason < 0 && !nt->lag_in_use) nt->linear_failed = PETSC_TRUE;
   PetscCheck(reason >= 0, nt->comm, PETSC_ERR_CONV_FAILED, "linear solve failed (KSP reason %s)", KSPConvergedReasons[reason]);
   PetscFunctionReturn(0);
 }
@@ -803,6 +870,7 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscFunctionBeginUser;
   PetscCheck(nblocks >= 2 && nblocks <= FSI_NEWTON_MAX_BLOCKS, nt->comm, PETSC_ERR_ARG_OUTOFRANGE, "the block solver takes 2 to %d blocks, not %" PetscInt_FMT, FSI_NEWTON_MAX_BLOCKS, nblocks);
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
+  PetscCall(MatDestroy(&nt->block_constant));
   nt->nblocks   = nblocks;
   nt->block_spd = spd_last;
   for (PetscInt b = 0; b < nblocks; b++) {
@@ -818,6 +886,19 @@ PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton nt, PetscBool merge)
   PetscFunctionBeginUser;
   PetscCheck(!merge || nt->nblocks == 3, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "merging the first two blocks needs three blocks (FsiNewtonSetBlocks first)");
   nt->block_merge = merge;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSetBlockLag(FsiNewton nt, const char *name, PetscBool lag)
+{
+  PetscInt  b;
+  PetscBool match = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  for (b = 0; b < nt->nblocks && !match; b++) PetscCall(PetscStrcmp(nt->block_name[b], name, &match));
+  PetscCheck(match, nt->comm, PETSC_ERR_ARG_WRONG, "the block solver has no block named %s (FsiNewtonSetBlocks first)", name);
+  PetscCheck(b < nt->nblocks, nt->comm, PETSC_ERR_ARG_WRONG, "the last block (%s) is factored again only when it changes: it cannot be lagged", name);
+  nt->block_lagged[b - 1] = lag;
   PetscFunctionReturn(0);
 }
 
@@ -1058,6 +1139,8 @@ static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact
       setup = (PetscBool)(nt->factorizations == 0);
       why   = FSI_NEWTON_REFRESH_NONE_HELD;
     } else setup = exact ? PETSC_TRUE : NeedsRefresh(nt, contraction, &why);
+    /* KINSOL's own refactorization after a failed solve is a retry */
+    nt->pending_why = setup ? why : FSI_NEWTON_REFRESH_RETRY;
     PetscCall(VecCopy(nt->u_work, nt->u_prev));
     PetscCall(KinsolStep(nt, strategy, setup, res->tolerance, res, &flag));
     /* block: a failed FGMRES solve on a kept factorization makes KINSOL refactor at the
@@ -1174,6 +1257,7 @@ PetscErrorCode FsiNewtonDestroy(FsiNewton *newton)
   if (nt->LS_gmres) SUNLinSolFree(nt->LS_gmres);
   PetscCall(MatDestroy(&nt->P));
   PetscCall(MatDestroy(&nt->block_held));
+  PetscCall(MatDestroy(&nt->block_constant));
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   SUNMatDestroy(nt->A);
   N_VDestroy(nt->nu);
