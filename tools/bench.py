@@ -168,7 +168,8 @@ if 'paper' in sections:
                    lambda: stenofsi('paper, partitioned explicit', 'paper.opts', ['-t_final', T, '-scheme', 'partitioned', '-coupling', 'explicit']),
                    lambda: freefem('FreeFem++ peer (hmesh 5e-4)', 5e-4, a.steps),
                    lambda: stenofsi('paper, monolithic, default Newton, -newton_linear_solver direct', 'paper.opts', ['-t_final', T, '-newton_linear_solver', 'direct']),
-                   lambda: stenofsi('paper, monolithic, default Newton, -block_wall joint', 'paper.opts', ['-t_final', T, '-block_wall', 'joint'])])
+                   lambda: stenofsi('paper, monolithic, default Newton, -block_wall joint', 'paper.opts', ['-t_final', T, '-block_wall', 'joint']),
+                   lambda: stenofsi('paper, monolithic, default Newton, -block_wall_lag false', 'paper.opts', ['-t_final', T, '-block_wall_lag', 'false'])])
     print('## The paper case, %d steps of 0.01 s\n' % a.steps)
     table(rows, [('/ FreeFem++', rows[3]), ('/ partitioned', rows[2])])
     spreads(rows)
