@@ -27,7 +27,9 @@ exact Newton (-newton_max_setup_calls 1), and its refresh rules must fire when t
    contraction refreshes -- wall LUs at the first step and the shorter last one (its key),
    the results of exact Newton to 10 rtol --
    and factored again when a solve needs more FGMRES iterations than the first after its
-   factorization (a wall 3e-5 times as stiff).
+   factorization (a wall 3e-5 times as stiff), or fails on it right after a refresh (then
+   that iteration again with fresh blocks, not the whole solve by exact Newton).  The mesh
+   block is extracted and factored once, the wall block extracted only when factored.
 4. After each checkpoint (-checkpoint_every 5: steps 5, 10, 15, 20) the next step starts
    with a fresh factorization, as a restart would: none_held = 1 + 4.
 usage: test_newton_reuse.py STENOFSI SOURCE_DIR WORK_DIR"""
@@ -113,40 +115,67 @@ for wall, nsplits in (('joint', 2), ('separate', 3)):
     check('block solver (-block_wall %s): no more factorizations than the direct default, no exact retry' % wall, s_bl['factorizations'] <= f_def and s_bl['newton']['retried_exact'] == 0, '%d against %d' % (s_bl['factorizations'], f_def))
 
 
-def lu_count(stdout):
-    """Numeric LU factorizations of the run (-log_view's MatLUFactorNum: the blocks', not the mesh's Cholesky)."""
-    m = re.search(r'^MatLUFactorNum\s+(\d+)', stdout, re.M)
+def log_count(stdout, event):
+    """Calls of a -log_view event (the first line naming it; the run has one stage)."""
+    m = re.search(r'^%s\s+(\d+)' % event, stdout, re.M)
     return int(m.group(1)) if m else -1
 
 
-# the wall's block lagged (-block_wall_lag, the default with -block_wall separate): its
-# factorization is kept through the contraction refreshes, so the run makes fewer LUs than
-# two a refresh (flow and wall), with the results of exact Newton; and a wall soft enough
-# that the kept factorization costs FGMRES iterations (3e-5 times as stiff) is factored
-# again, more than once, with the results of the run that never lags it
-s_lag, rows_lag = run('lag', ['-newton_linear_solver', 'block', '-block_wall', 'separate', '-log_view'])
-lu_lag = lu_count(last_stdout)
-chol = re.search(r'^MatCholFctrNum\s+(\d+)', last_stdout, re.M)
-check('the mesh block (the linear extension\'s: constant) is extracted and factored once, by Cholesky', chol and chol.group(1) == '1', chol.group(0) if chol else 'no Cholesky in -log_view')
-s_nolag, _ = run('nolag', ['-newton_linear_solver', 'block', '-block_wall', 'separate', '-block_wall_lag', 'false', '-log_view'])
-lu_nolag = lu_count(last_stdout)
+def softer(factor):
+    return [w for k, c in ((0, 1.1e6), (1, 1.0e6), (2, 1.1e6)) for w in ('-solid_C%d' % k, '%g' % (c * factor))]
+
+
+# The wall's block lagged (-block_wall_lag, the default with -block_wall separate): its
+# factorization kept through the contraction refreshes.  Counted from -log_view: the numeric
+# LUs (MatLUFactorNum: the flow's at every refresh, the wall's when it is factored; the mesh
+# block is PETSc's Cholesky) and the submatrix extractions (MatCreateSubMats: the mesh block
+# once; per refresh the flow block, the wall block unless kept, and the split's three row
+# blocks).
+BLOCK = ['-newton_linear_solver', 'block', '-block_wall', 'separate', '-log_view']
+s_lag, rows_lag = run('lag', BLOCK)
+lu_lag, sub_lag, chol = log_count(last_stdout, 'MatLUFactorNum'), log_count(last_stdout, 'MatCreateSubMats'), log_count(last_stdout, 'MatCholFctrNum')
+s_nolag, _ = run('nolag', BLOCK + ['-block_wall_lag', 'false'])
+lu_nolag, sub_nolag = log_count(last_stdout, 'MatLUFactorNum'), log_count(last_stdout, 'MatCreateSubMats')
+F_lag, F_nolag = s_lag['factorizations'], s_nolag['factorizations']
+wall_lus = lu_lag - F_lag
+check('the mesh block (the linear extension\'s: constant) is extracted once and factored once, by Cholesky; the wall block extracted only when it is factored',
+      chol == 1 and sub_nolag == 1 + 5 * F_nolag and sub_lag == 1 + 4 * F_lag + wall_lus,
+      'Cholesky %d; extractions %d for %d refreshes without the lag, %d for %d with it (%d wall LUs)' % (chol, sub_nolag, F_nolag, sub_lag, F_lag, wall_lus))
 worst, where = largest_difference(rows_lag, rows_ex)
 by_lag = s_lag['factorizations_by']
 fresh = sum(n for why, n in by_lag.items() if why not in ('contraction', 'age'))  # these refactor the wall too
-wall_lus = lu_lag - s_lag['factorizations']
-check('the wall lagged: the same refreshes; the wall factored at the refreshes not of a contraction, and at most a quarter of the others (two LUs a refresh without the lag); results within 10 rtol of exact Newton',
-      s_lag['factorizations'] == s_nolag['factorizations'] and lu_nolag == 2 * s_nolag['factorizations'] and fresh <= wall_lus <= fresh + s_lag['factorizations'] // 4 and worst <= 10 * RTOL,
-      'refreshes %d and %d (%s), wall LUs %d lagged, LUs %d not; %.2e at %s' % (s_lag['factorizations'], s_nolag['factorizations'], by_lag, wall_lus, lu_nolag, worst, where))
-SOFTER = ['-t_final', '0.1', '-newton_linear_solver', 'block', '-block_wall', 'separate', '-log_view'] + \
-    ['-solid_C%d' % k + ' %g' % (c * 3e-5) for k, c in ((0, 1.1e6), (1, 1.0e6), (2, 1.1e6))]
-SOFTER = [w for o in SOFTER for w in o.split(' ')]
+check('the wall lagged: about the same refreshes; the wall factored at the refreshes not of a contraction, and at most a quarter of all refreshes besides (two LUs a refresh without the lag); results within 10 rtol of exact Newton',
+      abs(F_lag - F_nolag) <= 1 and lu_nolag == 2 * F_nolag and fresh <= wall_lus <= fresh + F_lag // 4 and worst <= 10 * RTOL,
+      'refreshes %d and %d (%s), wall LUs %d lagged, LUs %d not; %.2e at %s' % (F_lag, F_nolag, by_lag, wall_lus, lu_nolag, worst, where))
+
+# A wall soft enough that the kept factorization costs FGMRES iterations (3e-5 times as
+# stiff): factored again at refreshes of a contraction (more wall LUs than the refreshes of
+# other reasons), never by a retry, never merged, the results of the run that never lags it.
+SOFTER = ['-t_final', '0.1'] + BLOCK + softer(3e-5)
 s_sl, rows_sl = run('soft_lag', SOFTER)
-lu_sl, stdout_sl = lu_count(last_stdout), last_stdout
+lu_sl, stdout_sl = log_count(last_stdout, 'MatLUFactorNum'), last_stdout
 s_sn, rows_sn = run('soft_nolag', SOFTER + ['-block_wall_lag', 'false'])
 worst, where = largest_difference(rows_sl, rows_sn)
-check('a wall 3e-5 times as stiff, lagged: its solves slow down and it is factored again (more wall LUs than the first), never merged, the results of the run without the lag within 10 rtol',
-      lu_sl > s_sl['factorizations'] + 1 and 'one block' not in stdout_sl and len(rows_sl) == len(rows_sn) == 11 and worst <= 10 * RTOL,
-      'LUs %d for %d refreshes; %d and %d rows, %.2e at %s' % (lu_sl, s_sl['factorizations'], len(rows_sl), len(rows_sn), worst, where))
+by_sl = s_sl['factorizations_by']
+fresh_sl = sum(n for why, n in by_sl.items() if why not in ('contraction', 'age'))
+check('a wall 3e-5 times as stiff, lagged: its solves slow down and it is factored again at contraction refreshes, no retry, never merged, the results of the run without the lag within 10 rtol',
+      lu_sl - s_sl['factorizations'] > fresh_sl and by_sl['retry'] == 0 and s_sl['newton']['retried_exact'] == 0 and 'one block' not in stdout_sl and len(rows_sl) == len(rows_sn) == 11 and worst <= 10 * RTOL,
+      'wall LUs %d, refreshes %s; %d and %d rows, %.2e at %s' % (lu_sl - s_sl['factorizations'], by_sl, len(rows_sl), len(rows_sn), worst, where))
+
+# A wall 1e-4 times as stiff with FGMRES allowed 4 iterations: a solve on the lagged wall's
+# older factorization fails right after a refresh, where KINSOL (its Jacobian current) would
+# not factor again; the iteration is made again with every block fresh (a retry, said by
+# -newton_monitor), not the whole solve by exact Newton, and the results are those of the run
+# without the lag.
+TIGHT = ['-t_final', '0.1'] + BLOCK + softer(1e-4) + ['-newton_ksp_max_it', '4']
+s_tl, rows_tl = run('tight_lag', TIGHT + ['-newton_monitor'])
+stdout_tl = last_stdout
+s_tn, rows_tn = run('tight_nolag', TIGHT + ['-block_wall_lag', 'false'])
+worst, where = largest_difference(rows_tl, rows_tn)
+check('a solve that fails on the lagged wall right after a refresh: the iteration again with fresh blocks, no exact retry, not merged, the results of the run without the lag within 10 rtol',
+      'every block factored afresh' in stdout_tl and s_tl['factorizations_by']['retry'] >= 1 and s_tl['newton']['retried_exact'] == 0 and 'one block' not in stdout_tl
+      and len(rows_tl) == len(rows_tn) == 11 and worst <= 10 * RTOL,
+      'refreshes %s, exact retries %d; %d and %d rows, %.2e at %s' % (s_tl['factorizations_by'], s_tl['newton']['retried_exact'], len(rows_tl), len(rows_tn), worst, where))
 
 for factor, trigger in ((1e-6, 'failed a linear solve'), (1e-5, 'needed more than 10 FGMRES iterations')):
     SOFT = ['-t_final', '0.01', '-dt', '1e-3', '-dt_min', '1e-3', '-newton_linear_solver', 'block',

@@ -98,8 +98,10 @@ PetscErrorCode FsiNewtonSetReuse(FsiNewton newton, PetscBool reuse_factorization
  * order of the Gauss-Seidel sweep (the monolithic scheme: the flow and the wall, or the flow,
  * then the wall; then the mesh's interior, whose harmonic-extension block is constant and so
  * factored once).  The last block is factored again only when its entries changed.
- * spd_last: the last block is symmetric positive definite, and it is factored by Cholesky
- * instead of LU (PETSc's own on one rank, MUMPS's on more).  Call before
+ * spd_last: the last block is symmetric positive definite AND the same at every Jacobian (a
+ * linear extension's stiffness): it is extracted from the first Jacobian only, never compared
+ * again, and factored once, by Cholesky instead of LU (PETSc's own on one rank, MUMPS's on
+ * more); a caller whose SPD block changes must not pass it.  Call before
  * FsiNewtonSetFromOptions; the names are the PETSc options' (-newton_fieldsplit_<name>_),
  * which may still choose another factorization (-newton_fieldsplit_<name>_pc_type lu). */
 #define FSI_NEWTON_MAX_BLOCKS 3
@@ -107,15 +109,19 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, PetscInt nblocks, const char
 /* Three blocks only: when the sweep with the first two apart fails -- a linear solve fails,
  * or needs more than FSI_NEWTON_MERGE_ITS FGMRES iterations (the coupling it leaves out is
  * strong) -- the two become one block for the rest of the run (a failed solve is then
- * repeated from its start, a slow one takes effect at the next solve).  Said on stdout. */
+ * repeated from its start, a slow one takes effect at the next solve).  Said on stdout.
+ * Solves on a lagged block's older factorization (FsiNewtonSetBlockLag) do not count: the
+ * sweep is judged on fresh blocks. */
 #define FSI_NEWTON_MERGE_ITS 10
 PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton newton, PetscBool merge);
 /* A block other than the last whose factorization is lagged: kept through the refreshes that
  * the Newton's progress asks for (a contraction, an age), since the sweep only approximates
  * the Jacobian anyway and FGMRES corrects it.  It is factored again at any other refresh
  * (exact Newton, a new key, a retry, nothing held), and at the next refresh after a solve
- * with its older factorization failed or needed more FGMRES iterations than the first solve
- * after its last factorization (that solve is then not counted for a merge).  For
+ * with its older factorization needed more FGMRES iterations than the first solve after its
+ * last factorization (that solve is then not counted for a merge).  A solve that fails on it
+ * is made again with every block factored afresh (right after a refresh, where KINSOL would
+ * not refactor, by the Newton driver itself; counted as a retry).  For
  * a block that hardly changes (the monolithic scheme's wall at the paper's stiffness). */
 PetscErrorCode FsiNewtonSetBlockLag(FsiNewton newton, const char *name, PetscBool lag);
 /* The Jacobian's key: a factorization made under another key is not reused (the time

@@ -60,7 +60,10 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
     "-block_wall",
     "-newton_linear_solver block: the wall's unknowns (its displacement and hydrostatic pressure) joint (one block with the flow: the sweep keeps the fluid-wall coupling, for strong added mass) or separate (a block of their own between the flow and the mesh: two smaller factorizations, the coupling left to FGMRES)",
     NULL, WallBlocks, 2, WallBlocks[wall_block], &wall_block, NULL));
-  PetscCall(PetscOptionsBool("-block_wall_lag", "-block_wall separate: keep the wall block's factorization through the Jacobian refreshes of a slow contraction or an age, while its solves need no more FGMRES iterations (the wall's Jacobian hardly changes when it moves by nanometres) [-]", NULL, wall_lag, &wall_lag, NULL));
+  PetscCall(PetscOptionsBool(
+    "-block_wall_lag",
+    "-block_wall separate: keep the wall block's factorization through the Jacobian refreshes of a slow contraction or an age, while its solves need no more FGMRES iterations (the wall's Jacobian hardly changes when it moves by nanometres) [-]",
+    NULL, wall_lag, &wall_lag, NULL));
   PetscOptionsEnd();
   m->predictor = (Predictor)pred;
   if (prob->layout->active[FSI_FIELD_XI] && prob->layout->active[FSI_FIELD_V]) {

@@ -14,12 +14,16 @@
  *   direct: each Newton step solves J(u_k) p = -F with a MUMPS LU of J(u_k) (or of an
  *           earlier Jacobian, with -newton_max_setup_calls > 1);
  *   block:  the same Jacobian (kept or refreshed alike), solved by FGMRES preconditioned by
- *           one block Gauss-Seidel sweep over the two blocks the caller gave
- *           (FsiNewtonSetBlocks: the flow and the wall, then the mesh's interior), each
- *           block factored by MUMPS.  The second block is factored again only when its
- *           entries changed: the harmonic extension's are constant.  Its error is the
- *           coupling the sweep leaves out (the flow's dependence on the interior mesh),
- *           which FGMRES removes to -newton_block_rtol;
+ *           one block Gauss-Seidel sweep over the two or three blocks the caller gave
+ *           (FsiNewtonSetBlocks: the flow and the wall, or the flow, then the wall; then the
+ *           mesh's interior), each block factored by MUMPS (the last, when SPD, by Cholesky).
+ *           The last block is factored again only when its entries changed, and not even
+ *           extracted again when the caller declares it constant (spd_last: the linear
+ *           extension's); a lagged block (FsiNewtonSetBlockLag: the wall apart) keeps its
+ *           factorization through the refreshes of a contraction or an age.  The error is the
+ *           coupling the sweep leaves out (the flow's dependence on the interior mesh, and
+ *           with the wall apart its feedback on the flow), which FGMRES removes to
+ *           -newton_block_rtol;
  *   gmres:  each Newton step solves the same system with GMRES (KINSOL's SPGMR), the exact
  *           Jacobian action J(u_k) v (the assembled matrix, MatMult), right-preconditioned by
  *           a MUMPS LU of an earlier Jacobian.  The LU is kept across Newton iterations and
@@ -63,66 +67,67 @@ typedef enum {
 } LinearSolver;
 
 struct _n_FsiNewton {
-  MPI_Comm          comm;
-  SUNContext        sunctx;
-  void             *kmem;
-  SUNMatrix         A;
-  SUNLinearSolver   LS, LS_gmres;
-  KSP               ksp;
-  Mat               J, P; /* P: the lagged preconditioner's matrix (gmres) */
-  Vec               pc_work;
-  FsiMatrixCreateFn create_matrix;
-  PetscInt          linear_solver; /* LinearSolver (an index of -linear_solver's list) */
-  PetscInt          nblocks;       /* block: the blocks' number, names and unknowns */
-  char              block_name[FSI_NEWTON_MAX_BLOCKS][32];
-  IS                block_is[FSI_NEWTON_MAX_BLOCKS];
-  Mat               block_held;     /* block: the last block's matrix of its held factorization */
-  Mat               block_constant; /* block, spd_last: the last block, extracted once and handed to the split */
-  PetscBool         constant_factored; /* block, spd_last: its factorization is held */
-  PetscObjectState  block_nzstate;     /* block: the Jacobian's nonzero pattern the split's blocks were made for */
-  PetscReal         block_rtol;
-  PetscBool         blocks_configured;
-  PetscBool         block_spd;        /* block: the last block is SPD (Cholesky) */
-  PetscBool         block_merge;      /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
-  PetscBool         merge_pending;    /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
-  PetscBool         block_lagged[FSI_NEWTON_MAX_BLOCKS]; /* block: its factorization is kept through refreshes (FsiNewtonSetBlockLag) */
-  PetscBool         keep_lagged;                         /* block: this factorization keeps the lagged blocks' */
-  PetscBool         lag_in_use;                          /* block: the held sweep uses a lagged block's older factorization */
-  PetscBool         lag_stale;                           /* block: that made a solve slow or fail: the next factorization refreshes it */
-  PetscInt          lag_its_ref;                         /* block: FGMRES iterations of the first solve after the lagged blocks' factorization (-1: none yet) */
-  FsiNewtonRefreshReason pending_why;                    /* the reason of the next factorization (Iterate) */
-  PetscBool         linear_failed;    /* block: a linear solve of this Newton solve failed */
-  char              failed_block[48]; /* block: "the <name> block of " the failed factorization, or "" */
-  PetscInt          gmres_maxl;
-  PetscReal         gmres_eta;
-  Vec               u_work, F_work, F_cur, u_prev, mag;
-  Vec               cache_u, cache_F; /* the last admissible evaluation */
-  PetscBool         cache_valid;
-  N_Vector          nu, nuscale, nfscale;
-  Vec               uscale, fscale, field_of;
-  PetscInt          nfields;
-  char              field_names[FSI_NEWTON_MAX_FIELDS][16];
-  FsiResidualFn     residual;
-  FsiJacobianFn     jacobian;
-  FsiMagnitudeFn    magnitude;
-  void             *ctx;
-  FsiTimers        *timers;
-  PetscReal         rtol, atol, stol, floor_factor;
-  PetscInt          max_it, max_setup_calls, divergence_its;
-  PetscBool         monitor, reuse_factorization;
-  PetscBool         out_of_core;         /* MUMPS keeps its factors on disk (ICNTL(22) = 1) */
-  PetscReal         refresh_contraction; /* refresh when |F_k| / |F_k-1| exceeds it */
-  PetscBool         held;                /* a factorization is held and may be reused */
-  PetscInt          age;                 /* iterations since the held factorization was made */
-  PetscReal         key, held_key;       /* the Jacobian's key now, and the held factorization's */
-  PetscInt          globalization;       /* 0 auto, 1 backtrack, 2 none */
-  PetscInt          factorizations;
-  PetscErrorCode    callback_error;
-  char              callback_message[512];
-  char              last_message[256];    /* KINSOL's last error message */
-  char              callback_reason[256]; /* a callback's recoverable failure: the better reason */
-  char              name[32];             /* the options prefix, for the monitor */
-  FsiNewtonResult  *result;               /* of the solve in progress: the residual history goes there */
+  MPI_Comm               comm;
+  SUNContext             sunctx;
+  void                  *kmem;
+  SUNMatrix              A;
+  SUNLinearSolver        LS, LS_gmres;
+  KSP                    ksp;
+  Mat                    J, P; /* P: the lagged preconditioner's matrix (gmres) */
+  Vec                    pc_work;
+  FsiMatrixCreateFn      create_matrix;
+  PetscInt               linear_solver; /* LinearSolver (an index of -linear_solver's list) */
+  PetscInt               nblocks;       /* block: the blocks' number, names and unknowns */
+  char                   block_name[FSI_NEWTON_MAX_BLOCKS][32];
+  IS                     block_is[FSI_NEWTON_MAX_BLOCKS];
+  Mat                    block_held;        /* block, not spd_last: the last block's matrix of its held factorization */
+  Mat                    block_constant;    /* block, spd_last: the last block, extracted once and handed to the split */
+  PetscBool              constant_factored; /* block, spd_last: its factorization is held */
+  PetscObjectState       block_nzstate;     /* block: the Jacobian's nonzero pattern the composed blocks were made for */
+  Mat                    block_jacobian;    /* block: and the Jacobian itself */
+  PetscReal              block_rtol;
+  PetscBool              blocks_configured;
+  PetscBool              block_spd;                           /* block: the last block is SPD (Cholesky) */
+  PetscBool              block_merge;                         /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
+  PetscBool              merge_pending;                       /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
+  PetscBool              block_lagged[FSI_NEWTON_MAX_BLOCKS]; /* block: its factorization is kept through refreshes (FsiNewtonSetBlockLag) */
+  PetscBool              keep_lagged;                         /* block: this factorization keeps the lagged blocks' */
+  PetscBool              lag_in_use;                          /* block: the held sweep uses a lagged block's older factorization */
+  PetscBool              lag_stale;                           /* block: that made a solve slow or fail: the next factorization refreshes it */
+  PetscInt               lag_its_ref;                         /* block: FGMRES iterations of the first solve after the lagged blocks' factorization (-1: none yet) */
+  FsiNewtonRefreshReason pending_why;                         /* the reason of the next factorization (Iterate) */
+  PetscBool              linear_failed;                       /* block: a linear solve of this Newton solve failed */
+  char                   failed_block[48];                    /* block: "the <name> block of " the failed factorization, or "" */
+  PetscInt               gmres_maxl;
+  PetscReal              gmres_eta;
+  Vec                    u_work, F_work, F_cur, u_prev, mag;
+  Vec                    cache_u, cache_F; /* the last admissible evaluation */
+  PetscBool              cache_valid;
+  N_Vector               nu, nuscale, nfscale;
+  Vec                    uscale, fscale, field_of;
+  PetscInt               nfields;
+  char                   field_names[FSI_NEWTON_MAX_FIELDS][16];
+  FsiResidualFn          residual;
+  FsiJacobianFn          jacobian;
+  FsiMagnitudeFn         magnitude;
+  void                  *ctx;
+  FsiTimers             *timers;
+  PetscReal              rtol, atol, stol, floor_factor;
+  PetscInt               max_it, max_setup_calls, divergence_its;
+  PetscBool              monitor, reuse_factorization;
+  PetscBool              out_of_core;         /* MUMPS keeps its factors on disk (ICNTL(22) = 1) */
+  PetscReal              refresh_contraction; /* refresh when |F_k| / |F_k-1| exceeds it */
+  PetscBool              held;                /* a factorization is held and may be reused */
+  PetscInt               age;                 /* iterations since the held factorization was made */
+  PetscReal              key, held_key;       /* the Jacobian's key now, and the held factorization's */
+  PetscInt               globalization;       /* 0 auto, 1 backtrack, 2 none */
+  PetscInt               factorizations;
+  PetscErrorCode         callback_error;
+  char                   callback_message[512];
+  char                   last_message[256];    /* KINSOL's last error message */
+  char                   callback_reason[256]; /* a callback's recoverable failure: the better reason */
+  char                   name[32];             /* the options prefix, for the monitor */
+  FsiNewtonResult       *result;               /* of the solve in progress: the residual history goes there */
 };
 
 /* The policy of every callback (see the head of the file): 0 on success, 1 for a numerical
@@ -237,8 +242,10 @@ static PetscErrorCode CheckSymmetric(FsiNewton nt, KSP ksp)
   PetscFunctionReturn(0);
 }
 
-/* block: factor the blocks the field split has just extracted from the Jacobian; the
- * last one only if its entries differ from those of its held factorization. */
+/* block: factor the blocks the field split has just extracted from the Jacobian (or was
+ * handed, ComposeBlocks): the constant last block (spd_last) once, another last block only if
+ * its entries differ from those of its held factorization, a lagged block only when
+ * ComposeBlocks did not keep it. */
 static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
 {
   KSP     *sub;
@@ -312,7 +319,7 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
  * keeps.  A lagged block keeps it through the refreshes that the Newton's own progress asks
  * for (a slow contraction, an age): the sweep only approximates the Jacobian anyway, and what
  * an older block costs is FGMRES iterations, which SolvePetsc watches.  Any other refresh
- * (exact Newton, a new key, a retry, nothing held) and a lagged block that made a solve slow
+ * (exact Newton, a new key, a retry, nothing held) and a lagged block that made a solve slow or fail
  * refactor it. */
 static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
 {
@@ -320,11 +327,19 @@ static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
   PetscObjectState nzstate;
 
   PetscFunctionBeginUser;
-  /* a composed block survives only a re-extraction of the same pattern (PCFIELDSPLIT drops
-   * its blocks on a new pattern): the Jacobian's is fixed at creation */
-  PetscCall(MatGetNonzeroState(M, &nzstate));
-  if (!nt->block_nzstate) nt->block_nzstate = nzstate;
-  PetscCheck(nzstate == nt->block_nzstate, nt->comm, PETSC_ERR_PLIB, "the Jacobian's nonzero pattern changed under the block solver");
+  /* a composed block survives only a re-extraction from the same matrix with the same
+   * pattern (PCFIELDSPLIT drops its blocks on a new pattern and does not make composed ones
+   * again): the Jacobian's is fixed at creation */
+  PetscBool composes = nt->block_spd;
+  for (PetscInt b = 0; b < last; b++) composes = (PetscBool)(composes || nt->block_lagged[b]);
+  if (composes) {
+    PetscCall(MatGetNonzeroState(M, &nzstate));
+    if (!nt->block_jacobian) {
+      nt->block_jacobian = M;
+      nt->block_nzstate  = nzstate;
+    }
+    PetscCheck(M == nt->block_jacobian && nzstate == nt->block_nzstate, nt->comm, PETSC_ERR_PLIB, "the Jacobian or its nonzero pattern changed under the block solver");
+  }
   if (nt->block_spd && !nt->block_constant) {
     PetscCall(MatCreateSubMatrix(M, nt->block_is[last], nt->block_is[last], MAT_INITIAL_MATRIX, &nt->block_constant));
     PetscCall(PetscObjectCompose((PetscObject)nt->block_is[last], "pmat", (PetscObject)nt->block_constant));
@@ -419,7 +434,7 @@ static PetscErrorCode MergeFirstBlocks(FsiNewton nt, const char *why)
     nt->block_lagged[b] = nt->block_lagged[b + 1];
     PetscCall(PetscStrncpy(nt->block_name[b], nt->block_name[b + 1], sizeof nt->block_name[b]));
   }
-  nt->block_is[--nt->nblocks] = NULL;
+  nt->block_is[--nt->nblocks]   = NULL;
   nt->block_lagged[nt->nblocks] = PETSC_FALSE;
   nt->lag_in_use = nt->lag_stale = PETSC_FALSE;
   nt->block_merge = nt->merge_pending = PETSC_FALSE;
@@ -471,6 +486,8 @@ static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
   if (failed && nt->linear_solver == LINEAR_BLOCK) { /* the reset dropped the split's blocks and the mesh block's factorization too */
     PetscCall(MatDestroy(&nt->block_held));
     nt->constant_factored = nt->blocks_configured = PETSC_FALSE;
+    for (PetscInt b = 0; b + 1 < nt->nblocks; b++) /* the reset split's block matrices: not to be handed to the next */
+      if (nt->block_lagged[b]) PetscCall(PetscObjectCompose((PetscObject)nt->block_is[b], "pmat", NULL));
     PetscCall(SetUpBlocks(nt));
   }
   PetscCheck(!failed, nt->comm, PETSC_ERR_CONV_FAILED, "LU factorization of %sthe Jacobian failed (%s)", nt->failed_block, PCFailedReasons[reason]);
@@ -871,8 +888,11 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscCheck(nblocks >= 2 && nblocks <= FSI_NEWTON_MAX_BLOCKS, nt->comm, PETSC_ERR_ARG_OUTOFRANGE, "the block solver takes 2 to %d blocks, not %" PetscInt_FMT, FSI_NEWTON_MAX_BLOCKS, nblocks);
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   PetscCall(MatDestroy(&nt->block_constant));
-  nt->nblocks   = nblocks;
-  nt->block_spd = spd_last;
+  PetscCall(PetscArrayzero(nt->block_lagged, FSI_NEWTON_MAX_BLOCKS));
+  nt->constant_factored = PETSC_FALSE;
+  nt->block_jacobian    = NULL;
+  nt->nblocks           = nblocks;
+  nt->block_spd         = spd_last;
   for (PetscInt b = 0; b < nblocks; b++) {
     PetscCall(PetscStrncpy(nt->block_name[b], names[b], sizeof nt->block_name[b]));
     PetscCall(PetscObjectReference((PetscObject)is[b]));
@@ -1132,7 +1152,7 @@ static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact
   for (PetscInt it = 1; !res->converged; it++) {
     int                    flag;
     const PetscReal        fnorm_prev = res->fnorm;
-    const PetscInt         before     = nt->factorizations;
+    PetscInt               before     = nt->factorizations;
     PetscBool              done, setup;
     FsiNewtonRefreshReason why = exact_reason;
     if (nt->linear_solver == LINEAR_GMRES) { /* gmres: KINSOL refactors the preconditioner when a solve fails */
@@ -1143,6 +1163,20 @@ static PetscErrorCode Iterate(FsiNewton nt, Vec U, int strategy, PetscBool exact
     nt->pending_why = setup ? why : FSI_NEWTON_REFRESH_RETRY;
     PetscCall(VecCopy(nt->u_work, nt->u_prev));
     PetscCall(KinsolStep(nt, strategy, setup, res->tolerance, res, &flag));
+    if (flag == KIN_LINSOLV_NO_RECOVERY && setup && nt->lag_in_use && nt->lag_stale) {
+      /* the sweep failed on a lagged block's older factorization right after a refresh:
+       * KINSOL, whose Jacobian is current, would not factor again, so the iteration is made
+       * again here with every block factored afresh, counted as a retry (the merge is then
+       * judged on fresh blocks) */
+      res->refreshes[why] += nt->factorizations - before;
+      before = nt->factorizations;
+      why    = FSI_NEWTON_REFRESH_RETRY;
+      if (nt->monitor) PetscCall(PetscPrintf(nt->comm, "    %s: the linear solve failed on a lagged block's older factorization: every block factored afresh\n", nt->name));
+      nt->pending_why        = FSI_NEWTON_REFRESH_RETRY;
+      nt->callback_reason[0] = 0;
+      PetscCall(VecCopy(nt->u_prev, nt->u_work));
+      PetscCall(KinsolStep(nt, strategy, PETSC_TRUE, res->tolerance, res, &flag));
+    }
     /* block: a failed FGMRES solve on a kept factorization makes KINSOL refactor at the
      * current iterate and solve again (KINLinSolDrv): a retry, not this iteration's rule */
     if (nt->linear_solver == LINEAR_BLOCK && !setup && nt->factorizations > before) why = FSI_NEWTON_REFRESH_RETRY;
