@@ -92,8 +92,10 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
     is[nblocks - 1] = mesh;
     PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
     /* the wall apart is a bet on weak coupling: lost, the wall joins the flow */
-    if (separate) PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
-    if (separate) PetscCall(FsiNewtonSetBlockLag(m->newton, "wall", wall_lag));
+    if (separate) {
+      PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
+      PetscCall(FsiNewtonSetBlockLag(m->newton, "wall", wall_lag));
+    }
     for (PetscInt b = 0; b < nblocks; b++) PetscCall(ISDestroy(&is[b]));
   }
   PetscCall(FsiNewtonSetFromOptions(m->newton, "newton_"));

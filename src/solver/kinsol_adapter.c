@@ -84,15 +84,13 @@ struct _n_FsiNewton {
   Mat                    block_constant;    /* block, spd_last: the last block, extracted once and handed to the split */
   PetscBool              constant_factored; /* block, spd_last: its factorization is held */
   PetscObjectState       block_nzstate;     /* block: the Jacobian's nonzero pattern the composed blocks were made for */
-  Mat                    block_jacobian;    /* block: and the Jacobian itself */
   PetscReal              block_rtol;
   PetscBool              blocks_configured;
   PetscBool              block_spd;                           /* block: the last block is SPD (Cholesky) */
   PetscBool              block_merge;                         /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
   PetscBool              merge_pending;                       /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
   PetscBool              block_lagged[FSI_NEWTON_MAX_BLOCKS]; /* block: its factorization is kept through refreshes (FsiNewtonSetBlockLag) */
-  PetscBool              keep_lagged;                         /* block: this factorization keeps the lagged blocks' */
-  PetscBool              lag_in_use;                          /* block: the held sweep uses a lagged block's older factorization */
+  PetscBool              lag_in_use;                          /* block: the held sweep uses a lagged block's older factorization (ComposeBlocks) */
   PetscBool              lag_stale;                           /* block: that made a solve slow or fail: the next factorization refreshes it */
   PetscInt               lag_its_ref;                         /* block: FGMRES iterations of the first solve after the lagged blocks' factorization (-1: none yet) */
   FsiNewtonRefreshReason pending_why;                         /* the reason of the next factorization (Iterate) */
@@ -283,7 +281,6 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
     }
     nt->blocks_configured = PETSC_TRUE;
   }
-  nt->lag_in_use = PETSC_FALSE;
   for (PetscInt b = 0; b < nt->nblocks && *reason == PC_NOERROR; b++) {
     PC        pcb;
     Mat       A;
@@ -292,7 +289,7 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
     PetscCall(KSPGetOperators(sub[b], &A, NULL));
     if (b == last && nt->block_spd) same = nt->constant_factored;
     else if (b == last && nt->block_held) PetscCall(MatEqual(A, nt->block_held, &same));
-    if (b != last && nt->block_lagged[b] && nt->keep_lagged) same = nt->lag_in_use = PETSC_TRUE;
+    if (b != last && nt->block_lagged[b] && nt->lag_in_use) same = PETSC_TRUE;
     PetscCall(PCSetReusePreconditioner(pcb, same));
     PetscCall(SetOutOfCore(nt, pcb));
     PetscCall(KSPSetUp(sub[b]));
@@ -304,10 +301,6 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
       if (nt->block_held) PetscCall(MatCopy(A, nt->block_held, SAME_NONZERO_PATTERN));
       else PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &nt->block_held));
     }
-  }
-  if (!nt->lag_in_use) { /* the lagged blocks factored afresh: their reference solve comes next */
-    nt->lag_stale   = PETSC_FALSE;
-    nt->lag_its_ref = -1;
   }
   PetscCall(PetscFree(sub));
   PetscFunctionReturn(0);
@@ -330,25 +323,26 @@ static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
   /* a composed block survives only a re-extraction from the same matrix with the same
    * pattern (PCFIELDSPLIT drops its blocks on a new pattern and does not make composed ones
    * again): the Jacobian's is fixed at creation */
-  PetscBool composes = nt->block_spd;
-  for (PetscInt b = 0; b < last; b++) composes = (PetscBool)(composes || nt->block_lagged[b]);
-  if (composes) {
+  PetscBool lagged = PETSC_FALSE;
+  for (PetscInt b = 0; b < last; b++) lagged = (PetscBool)(lagged || nt->block_lagged[b]);
+  if (nt->block_spd || lagged) {
     PetscCall(MatGetNonzeroState(M, &nzstate));
-    if (!nt->block_jacobian) {
-      nt->block_jacobian = M;
-      nt->block_nzstate  = nzstate;
-    }
-    PetscCheck(M == nt->block_jacobian && nzstate == nt->block_nzstate, nt->comm, PETSC_ERR_PLIB, "the Jacobian or its nonzero pattern changed under the block solver");
+    if (!nt->block_nzstate) nt->block_nzstate = nzstate;
+    PetscCheck(M == nt->J && nzstate == nt->block_nzstate, nt->comm, PETSC_ERR_PLIB, "the Jacobian or its nonzero pattern changed under the block solver");
   }
   if (nt->block_spd && !nt->block_constant) {
     PetscCall(MatCreateSubMatrix(M, nt->block_is[last], nt->block_is[last], MAT_INITIAL_MATRIX, &nt->block_constant));
     PetscCall(PetscObjectCompose((PetscObject)nt->block_is[last], "pmat", (PetscObject)nt->block_constant));
   }
-  nt->keep_lagged = (PetscBool)((nt->pending_why == FSI_NEWTON_REFRESH_CONTRACTION || nt->pending_why == FSI_NEWTON_REFRESH_AGE) && nt->held && nt->blocks_configured && !nt->lag_stale);
+  nt->lag_in_use = (PetscBool)(lagged && (nt->pending_why == FSI_NEWTON_REFRESH_CONTRACTION || nt->pending_why == FSI_NEWTON_REFRESH_AGE) && nt->held && nt->blocks_configured && !nt->lag_stale);
+  if (!nt->lag_in_use) { /* the lagged blocks are factored afresh: their reference solve comes next */
+    nt->lag_stale   = PETSC_FALSE;
+    nt->lag_its_ref = -1;
+  }
   for (PetscInt b = 0; b < last; b++) {
     Mat A = NULL;
     if (!nt->block_lagged[b]) continue;
-    if (nt->keep_lagged) { /* the split's own block matrix, as it was at the lagged factorization */
+    if (nt->lag_in_use) { /* the split's own block matrix, as it was at the lagged factorization */
       KSP     *sub;
       PetscInt nsub;
       PC       pc;
@@ -410,6 +404,21 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
   PetscFunctionReturn(0);
 }
 
+/* block: the split made again from the blocks as they now are (after a failed factorization,
+ * whose MUMPS state must go, or a merge).  The held factorizations and the split's block
+ * matrices go with the old split; the constant last block stays extracted. */
+static PetscErrorCode ResetSplit(FsiNewton nt)
+{
+  PetscFunctionBeginUser;
+  PetscCall(KSPReset(nt->ksp));
+  PetscCall(MatDestroy(&nt->block_held));
+  for (PetscInt b = 0; b + 1 < nt->nblocks; b++)
+    if (nt->block_lagged[b]) PetscCall(PetscObjectCompose((PetscObject)nt->block_is[b], "pmat", NULL));
+  nt->constant_factored = nt->blocks_configured = nt->lag_in_use = nt->lag_stale = PETSC_FALSE;
+  PetscCall(SetUpBlocks(nt));
+  PetscFunctionReturn(0);
+}
+
 /* block with FsiNewtonSetBlockMerge: the sweep over the first two blocks apart failed them
  * (a linear solve failed, or needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations: the
  * coupling the sweep leaves out is strong), so they become one block for the rest of the run,
@@ -436,13 +445,8 @@ static PetscErrorCode MergeFirstBlocks(FsiNewton nt, const char *why)
   }
   nt->block_is[--nt->nblocks]   = NULL;
   nt->block_lagged[nt->nblocks] = PETSC_FALSE;
-  nt->lag_in_use = nt->lag_stale = PETSC_FALSE;
-  nt->block_merge = nt->merge_pending = PETSC_FALSE;
-  PetscCall(KSPReset(nt->ksp));
-  PetscCall(MatDestroy(&nt->block_held));
-  nt->constant_factored = nt->blocks_configured = PETSC_FALSE;
-  nt->held                                      = PETSC_FALSE;
-  PetscCall(SetUpBlocks(nt));
+  nt->block_merge = nt->merge_pending = nt->held = PETSC_FALSE;
+  PetscCall(ResetSplit(nt));
   PetscFunctionReturn(0);
 }
 
@@ -482,14 +486,8 @@ static PetscErrorCode FactorPetsc(FsiNewton nt, Mat M)
   /* PETSc 3.18 keeps MUMPS's failed state (INFOG(1) < 0): the next numeric factorization
    * would be skipped without an error and the solve would fail in MUMPS.  A reset makes the
    * next factorization start from a fresh analysis. */
-  if (failed) PetscCall(KSPReset(nt->ksp));
-  if (failed && nt->linear_solver == LINEAR_BLOCK) { /* the reset dropped the split's blocks and the mesh block's factorization too */
-    PetscCall(MatDestroy(&nt->block_held));
-    nt->constant_factored = nt->blocks_configured = PETSC_FALSE;
-    for (PetscInt b = 0; b + 1 < nt->nblocks; b++) /* the reset split's block matrices: not to be handed to the next */
-      if (nt->block_lagged[b]) PetscCall(PetscObjectCompose((PetscObject)nt->block_is[b], "pmat", NULL));
-    PetscCall(SetUpBlocks(nt));
-  }
+  if (failed && nt->linear_solver == LINEAR_BLOCK) PetscCall(ResetSplit(nt)); /* the mesh block's factorization goes too */
+  else if (failed) PetscCall(KSPReset(nt->ksp));
   PetscCheck(!failed, nt->comm, PETSC_ERR_CONV_FAILED, "LU factorization of %sthe Jacobian failed (%s)", nt->failed_block, PCFailedReasons[reason]);
   PetscFunctionReturn(0);
 }
@@ -890,7 +888,6 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscCall(MatDestroy(&nt->block_constant));
   PetscCall(PetscArrayzero(nt->block_lagged, FSI_NEWTON_MAX_BLOCKS));
   nt->constant_factored = PETSC_FALSE;
-  nt->block_jacobian    = NULL;
   nt->nblocks           = nblocks;
   nt->block_spd         = spd_last;
   for (PetscInt b = 0; b < nblocks; b++) {
@@ -911,14 +908,17 @@ PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton nt, PetscBool merge)
 
 PetscErrorCode FsiNewtonSetBlockLag(FsiNewton nt, const char *name, PetscBool lag)
 {
-  PetscInt  b;
+  PetscInt  b     = 0;
   PetscBool match = PETSC_FALSE;
 
   PetscFunctionBeginUser;
-  for (b = 0; b < nt->nblocks && !match; b++) PetscCall(PetscStrcmp(nt->block_name[b], name, &match));
+  for (; b < nt->nblocks; b++) {
+    PetscCall(PetscStrcmp(nt->block_name[b], name, &match));
+    if (match) break;
+  }
   PetscCheck(match, nt->comm, PETSC_ERR_ARG_WRONG, "the block solver has no block named %s (FsiNewtonSetBlocks first)", name);
-  PetscCheck(b < nt->nblocks, nt->comm, PETSC_ERR_ARG_WRONG, "the last block (%s) is factored again only when it changes: it cannot be lagged", name);
-  nt->block_lagged[b - 1] = lag;
+  PetscCheck(b + 1 < nt->nblocks, nt->comm, PETSC_ERR_ARG_WRONG, "the last block (%s) is factored again only when it changes: it cannot be lagged", name);
+  nt->block_lagged[b] = lag;
   PetscFunctionReturn(0);
 }
 
