@@ -108,6 +108,62 @@ static double FluidSpecialisedCheck(const FluidConfig *cfg, unsigned long *s)
   return worst;
 }
 
+static void PackIntegrand(const FsiIntegrand *r, double a[7])
+{
+  a[0] = r->f0[0];
+  a[1] = r->f0[1];
+  a[2] = r->f1[0][0];
+  a[3] = r->f1[0][1];
+  a[4] = r->f1[1][0];
+  a[5] = r->f1[1][1];
+  a[6] = r->fq;
+}
+
+/* The tangent (all unit responses in one call) against the general linearisation in each
+ * unit direction: the unit values and gradients of v and xi, and a unit pressure. */
+static double FluidTangentCheck(const FluidConfig *cfg, unsigned long *s)
+{
+  double worst = 0;
+  for (int k = 0; k < NSTATES; k++) {
+    FsiFluidPoint   pt;
+    FsiFluidState   st;
+    FsiFluidTangent T;
+    RandomFluidPoint(s, cfg, &pt);
+    FsiFluidSetup(&cfg->par, &cfg->var, &pt, &st);
+    FsiFluidTangentAt(&cfg->par, &cfg->var, cfg->shift, &pt, &st, PETSC_TRUE, &T);
+    for (int unit = 0; unit < 13; unit++) {
+      FsiFluidDirection   d = {.only = FSI_FLUID_DIR_ANY};
+      const FsiIntegrand *r;
+      const int           c = unit < 12 ? (unit % 6) / 3 : 0, j = (unit % 6) % 3 - 1; /* j = -1: the value */
+      if (unit == 12) {
+        d.p = 1;
+        r   = &T.p;
+      } else if (unit < 6) {
+        if (j < 0) d.v[c] = 1;
+        else d.grad_v[c][j] = 1;
+        r = j < 0 ? &T.v_value[c] : &T.v_grad[c][j];
+      } else {
+        if (j < 0) d.xi[c] = 1;
+        else d.grad_xi[c][j] = 1;
+        r = j < 0 ? &T.xi_value[c] : &T.xi_grad[c][j];
+      }
+      PetscReal d0[2], d1[2][2], dq;
+      double    A[7], B[7];
+      FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, &pt, &st, &d, d0, d1, &dq);
+      A[0] = d0[0];
+      A[1] = d0[1];
+      A[2] = d1[0][0];
+      A[3] = d1[0][1];
+      A[4] = d1[1][0];
+      A[5] = d1[1][1];
+      A[6] = dq;
+      PackIntegrand(r, B);
+      worst = PetscMax(worst, RelErr(A, B, 7));
+    }
+  }
+  return worst;
+}
+
 static double FluidCheck(const FluidConfig *cfg, unsigned long *s)
 {
   double worst = 0;
@@ -189,6 +245,8 @@ int main(int argc, char **argv)
     CHECK_LE(label, FluidCheck(&variants[k], &s), 1e-6);
     PetscCall(PetscSNPrintf(label, sizeof label, "%s: velocity/pressure paths = general", variants[k].name));
     CHECK_LE(label, FluidSpecialisedCheck(&variants[k], &s), 1e-14);
+    PetscCall(PetscSNPrintf(label, sizeof label, "%s: the tangent's unit responses = general", variants[k].name));
+    CHECK_LE(label, FluidTangentCheck(&variants[k], &s), 1e-13);
   }
 
   /* ALE extension */

@@ -23,6 +23,7 @@
 
 #include <stenofsi/viscosity.h>
 #include <stenofsi/dimension.h>
+#include <stenofsi/integrand.h>
 
 typedef struct {
   PetscReal                 rho;              /* density (kg/m^3) */
@@ -78,6 +79,19 @@ PetscBool FsiFluidSetup(const FsiFluidParams *par, const FsiFluidVariant *var, c
 void      FsiFluidResidual(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, PetscReal f0[FSI_DIM], PetscReal f1[FSI_DIM][FSI_DIM], PetscReal *fq);
 /* u_tShift: the shift dU_t/dU of the time scheme (0 when steady). */
 void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal u_tShift, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[FSI_DIM], PetscReal df1[FSI_DIM][FSI_DIM], PetscReal *dfq);
+/* The linearisation's responses to every unit perturbation at a point (PETSc's pointwise
+ * Jacobians g0..g3): FsiFluidLinearized in the directions e_c of a value and e_c (x) e_j of a
+ * gradient, of v and of xi, and in a unit pressure, with the algebra of unit directions
+ * written out (a unit gradient of v makes nabla dv F^{-1} one row of F^{-1}; a unit
+ * gradient of xi makes dF^{-1} a rank-one product of F^{-1}'s column and row).  The element
+ * Jacobian combines them per trial function, linearity in the direction making that its
+ * response.  Equal to the FsiFluidLinearized calls to rounding (tests/test_kernels.c), at a
+ * fraction of their cost: the Jacobian assembly's hottest kernel.  with_xi: also the mesh
+ * displacement's responses (not read when the geometry is given). */
+typedef struct {
+  FsiIntegrand v_value[FSI_DIM], v_grad[FSI_DIM][FSI_DIM], p, xi_value[FSI_DIM], xi_grad[FSI_DIM][FSI_DIM];
+} FsiFluidTangent;
+void FsiFluidTangentAt(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal u_tShift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool with_xi, FsiFluidTangent *T);
 /* Cauchy stress and the paper's maximum shear stress at the point. */
 PetscReal FsiFluidMaxShear(const FsiFluidState *st);
 

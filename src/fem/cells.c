@@ -58,18 +58,12 @@ static PetscErrorCode FluidPointResidual(FsiProblem prob, const FsiAssemblyConte
   PetscFunctionReturn(0);
 }
 
-/* A kernel's linearised integrand (df0, df1, dfq) in one direction: the fluid's, the ALE
- * extension's (df1 only) or the wall's (df1, dfq). */
-typedef struct {
-  PetscReal f0[FSI_DIM], f1[FSI_DIM][FSI_DIM], fq;
-} Response;
-
 /* Slot s's integrand for the trial function of a vector field's component c at a node with
  * basis value N and gradient dN, from the responses to the unit values (value, NULL when the
  * value does not enter) and unit gradients: N value[c] + sum_j dN_j grad[c][j].  The
  * linearisations are linear in the direction, so this is their response to the trial
  * function itself. */
-static void VectorTrialIntegrand(const Response *value, const Response grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
+static void VectorTrialIntegrand(const FsiIntegrand *value, const FsiIntegrand grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
 {
   for (PetscInt i = 0; i < FSI_DIM; i++) {
     PetscReal f0 = value ? N * value[c].f0[i] : 0;
@@ -88,7 +82,7 @@ static void VectorTrialIntegrand(const Response *value, const Response grad[FSI_
 
 /* Slot s's integrand for the trial function of a scalar field (P1, basis value N), from the
  * response to its unit value: N unit. */
-static void ScalarTrialIntegrand(const Response *unit, PetscReal N, PetscInt s, FsiSlotIntegrands *R)
+static void ScalarTrialIntegrand(const FsiIntegrand *unit, PetscReal N, PetscInt s, FsiSlotIntegrands *R)
 {
   for (PetscInt i = 0; i < FSI_DIM; i++) {
     R->f0[i][s] = N * unit->f0[i];
@@ -97,65 +91,27 @@ static void ScalarTrialIntegrand(const Response *unit, PetscReal N, PetscInt s, 
   R->fq[s] = N * unit->fq;
 }
 
-/* The kernel's linearisation at a point as its responses to the unit perturbations of each
- * field's value and gradient (PETSc's pointwise Jacobians g0..g3).  The linearisation is
- * linear in the direction, so a trial function's response is a combination of these
- * (VectorTrialIntegrand): 13 kernel calls a point instead of one per slot (27). */
-typedef struct {
-  Response v_value[FSI_DIM], v_grad[FSI_DIM][FSI_DIM], p, xi_value[FSI_DIM], xi_grad[FSI_DIM][FSI_DIM];
-} FluidTangent;
-
-static void FluidUnitResponse(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, Response *r)
-{
-  FsiFluidLinearized(&prob->fluid, &ctx->variant, shift, pt, st, d, r->f0, r->f1, &r->fq);
-}
-
-/* The responses to the unit values e_c and unit gradients e_c (x) e_j of one vector field,
- * the velocity or the mesh displacement (field). */
-static void FluidVectorResponses(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, FsiFluidDirectionKind field, Response value[FSI_DIM], Response grad[FSI_DIM][FSI_DIM])
-{
-  for (PetscInt c = 0; c < FSI_DIM; c++) {
-    FsiFluidDirection d = {.only = field};
-    if (field == FSI_FLUID_DIR_V) d.v[c] = 1;
-    else d.xi[c] = 1;
-    FluidUnitResponse(prob, ctx, shift, pt, st, &d, &value[c]);
-    for (PetscInt j = 0; j < FSI_DIM; j++) {
-      FsiFluidDirection g = {.only = field};
-      if (field == FSI_FLUID_DIR_V) g.grad_v[c][j] = 1;
-      else g.grad_xi[c][j] = 1;
-      FluidUnitResponse(prob, ctx, shift, pt, st, &g, &grad[c][j]);
-    }
-  }
-}
-
-static void FluidTangentAt(FsiProblem prob, const FsiAssemblyContext *ctx, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool xi_trials, FluidTangent *T)
-{
-  const FsiFluidDirection dp = {.p = 1, .only = FSI_FLUID_DIR_P};
-  FluidVectorResponses(prob, ctx, shift, pt, st, FSI_FLUID_DIR_V, T->v_value, T->v_grad);
-  FluidUnitResponse(prob, ctx, shift, pt, st, &dp, &T->p);
-  if (xi_trials) FluidVectorResponses(prob, ctx, shift, pt, st, FSI_FLUID_DIR_XI, T->xi_value, T->xi_grad);
-}
-
 static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscInt q, const FsiPointBasis *pb, PetscReal *Ke, PetscBool *ok)
 {
   const PetscBool   xi_trials = (PetscBool)(cell->has_xi && !cell->geometry_given);
   const PetscInt    ns        = PetscMin(cell->nslots, xi_trials ? FSI_MAX_SLOTS : FSI_FLUID_XI_SLOT);
   FsiFluidPoint     pt;
   FsiFluidState     st;
-  FluidTangent      T;
+  FsiFluidTangent   T;
   FsiSlotIntegrands R;
 
   PetscFunctionBeginUser;
   PetscCall(FsiCellFluidPoint(prob, ctx, cell, LaggedViscosity(prob, cell, q), pb, &pt));
   *ok = FsiFluidSetup(&prob->fluid, &ctx->variant, &pt, &st);
   if (!*ok) PetscFunctionReturn(0);
-  FluidTangentAt(prob, ctx, cell->shift, &pt, &st, xi_trials, &T);
+  /* the responses to the unit perturbations, combined per trial function below */
+  FsiFluidTangentAt(&prob->fluid, &ctx->variant, cell->shift, &pt, &st, xi_trials, &T);
   for (PetscInt b = 0; b < FSI_P2_NB; b++)
-    for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(T.v_value, (const Response(*)[FSI_DIM])T.v_grad, pb->N2[b], pb->dN2x[b], c, FSI_DIM * b + c, &R);
+    for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(T.v_value, (const FsiIntegrand(*)[FSI_DIM])T.v_grad, pb->N2[b], pb->dN2x[b], c, FSI_DIM * b + c, &R);
   for (PetscInt i = 0; i < FSI_P1_NB; i++) ScalarTrialIntegrand(&T.p, pb->N1[i], FSI_FLUID_P_SLOT + i, &R);
   if (ns > FSI_FLUID_XI_SLOT)
     for (PetscInt b = 0; b < FSI_P2_NB; b++)
-      for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(T.xi_value, (const Response(*)[FSI_DIM])T.xi_grad, pb->N2[b], pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
+      for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(T.xi_value, (const FsiIntegrand(*)[FSI_DIM])T.xi_grad, pb->N2[b], pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
   FsiContractVectorRows(pb->wdet, &R, PETSC_TRUE, 0, ns, pb, Ke);
   FsiContractScalarRows(pb->wdet, &R, 0, ns, pb, Ke + FSI_FLUID_P_SLOT * FSI_MAX_SLOTS);
   PetscFunctionReturn(0);
@@ -166,7 +122,7 @@ static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyCo
 static void AleJacobian(FsiProblem prob, const FsiCell *cell, const FsiPointBasis *pb, PetscReal *Ke)
 {
   PetscReal         u[FSI_DIM], H[FSI_DIM][FSI_DIM];
-  Response          A[FSI_DIM][FSI_DIM];
+  FsiIntegrand          A[FSI_DIM][FSI_DIM];
   FsiSlotIntegrands R;
 
   memset(A, 0, sizeof A); /* the extension's f0 and fq are zero */
@@ -178,7 +134,7 @@ static void AleJacobian(FsiProblem prob, const FsiCell *cell, const FsiPointBasi
       FsiAleLinearized(&prob->ale, prob->ale_cell_factor[cell->cell], (const PetscReal(*)[FSI_DIM])H, (const PetscReal(*)[FSI_DIM])dH, A[c][j].f1);
     }
   for (PetscInt b = 0; b < FSI_P2_NB; b++)
-    for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(NULL, (const Response(*)[FSI_DIM])A, 0, pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
+    for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(NULL, (const FsiIntegrand(*)[FSI_DIM])A, 0, pb->dN2x[b], c, FSI_FLUID_XI_SLOT + FSI_DIM * b + c, &R);
   FsiContractVectorRows(pb->wdet, &R, PETSC_FALSE, FSI_FLUID_XI_SLOT, FSI_MAX_SLOTS, pb, Ke + FSI_FLUID_XI_SLOT * FSI_MAX_SLOTS);
 }
 
@@ -259,7 +215,7 @@ PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *ta
     FsiSlotIntegrands R;
     /* the law's responses to the unit gradients e_c (x) e_j (A) and to a unit pressure (Ap);
      * the inertia rho_s shift^2 phi is the unit values' (M) */
-    Response A[FSI_DIM][FSI_DIM], Ap, M[FSI_DIM];
+    FsiIntegrand A[FSI_DIM][FSI_DIM], Ap, M[FSI_DIM];
     memset(A, 0, sizeof A); /* the law's f0 is zero, and M's but for the mass */
     memset(&Ap, 0, sizeof Ap);
     memset(M, 0, sizeof M);
@@ -278,7 +234,7 @@ PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *ta
       FsiSolidLinearized(par, &pt, &d, Ap.f1, &Ap.fq);
     }
     for (PetscInt b = 0; b < FSI_P2_NB; b++)
-      for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(M, (const Response(*)[FSI_DIM])A, pb.N2[b], pb.dN2x[b], c, FSI_DIM * b + c, &R);
+      for (PetscInt c = 0; c < FSI_DIM; c++) VectorTrialIntegrand(M, (const FsiIntegrand(*)[FSI_DIM])A, pb.N2[b], pb.dN2x[b], c, FSI_DIM * b + c, &R);
     for (PetscInt m = 0; m < FSI_P1_NB && q; m++) ScalarTrialIntegrand(&Ap, pb.N1[m], FSI_SOLID_P_SLOT + m, &R);
     FsiContractVectorRows(pb.wdet, &R, mass != 0 ? PETSC_TRUE : PETSC_FALSE, 0, nslots, &pb, Ke);
     if (q) FsiContractScalarRows(pb.wdet, &R, 0, nslots, &pb, Ke + FSI_SOLID_P_SLOT * FSI_MAX_SLOTS);

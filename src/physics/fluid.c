@@ -140,6 +140,77 @@ void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidVariant *var, P
   *dfq = -(dJ * T2Trace(st->G) + st->J * T2Trace(dG)) - par->pressure_penalty * (dJ * pt->p + st->J * d->p);
 }
 
+/* The unit directions of FsiFluidTangentAt, with K = F^{-1}, k_j its row j, K e_c its column c:
+ *   v value e_c:          da = G dc + shift e_c (dc = e_c unless the convection is lagged);
+ *   v gradient e_c (x) e_j: dG = e_c (x) k_j, da = dG c, dfq = -J K_jc;
+ *   p:                    dsigma = -I;
+ *   xi value e_c:         dw = shift e_c (unless given), da = -G dw;
+ *   xi gradient e_c (x) e_j: dJ = J K_jc, dF^{-1} = -(K e_c) (x) k_j, dG = -(G e_c) (x) k_j.
+ * Each is FsiFluidLinearized's formula with the vanishing terms left out. */
+static void TangentVelocityGradient(const FsiFluidParams *par, const FsiFluidState *st, const PetscReal DKt[FSI_DIM][FSI_DIM], PetscInt c, PetscInt j, FsiIntegrand *r)
+{
+  const PetscReal(*K)[FSI_DIM] = (const PetscReal(*)[FSI_DIM])st->Finv;
+  PetscReal dG[FSI_DIM][FSI_DIM] = {{0}}, dD[FSI_DIM][FSI_DIM], dDKt[FSI_DIM][FSI_DIM], kc = 0;
+
+  for (PetscInt b = 0; b < FSI_DIM; b++) {
+    dG[c][b] = K[j][b];
+    kc += K[j][b] * st->c[b];
+  }
+  T2Sym(dG, dD);
+  const PetscReal dmu = st->dmu * 4 * T2Ddot(st->D, dD);
+  T2MulT(dD, K, dDKt); /* dD F^{-T} */
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    r->f0[i] = i == c ? st->J * par->rho * kc : 0;
+    for (PetscInt k = 0; k < FSI_DIM; k++) r->f1[i][k] = st->J * (2 * dmu * DKt[i][k] + 2 * st->mu * dDKt[i][k]);
+  }
+  r->fq = -st->J * K[j][c];
+}
+
+static void TangentMeshGradient(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, const PetscReal DKt[FSI_DIM][FSI_DIM], const PetscReal SKt[FSI_DIM][FSI_DIM], const PetscReal Sk[FSI_DIM][FSI_DIM], PetscInt c, PetscInt j, FsiIntegrand *r)
+{
+  const PetscReal(*K)[FSI_DIM] = (const PetscReal(*)[FSI_DIM])st->Finv;
+  const PetscReal dJ           = st->J * K[j][c];
+  PetscReal       dG[FSI_DIM][FSI_DIM], dD[FSI_DIM][FSI_DIM], dDKt[FSI_DIM][FSI_DIM], kc = 0, tr_dG = 0;
+
+  for (PetscInt b = 0; b < FSI_DIM; b++) kc += K[j][b] * st->c[b];
+  for (PetscInt a = 0; a < FSI_DIM; a++)
+    for (PetscInt b = 0; b < FSI_DIM; b++) dG[a][b] = -st->G[a][c] * K[j][b];
+  for (PetscInt a = 0; a < FSI_DIM; a++) tr_dG += dG[a][a];
+  T2Sym(dG, dD);
+  const PetscReal dmu = st->dmu * 4 * T2Ddot(st->D, dD);
+  T2MulT(dD, K, dDKt);
+  for (PetscInt i = 0; i < FSI_DIM; i++) {
+    /* da = dG c = -(G e_c) (k_j . c) */
+    r->f0[i] = dJ * (par->rho * st->accel[i] - pt->body_force[i]) - st->J * par->rho * st->G[i][c] * kc;
+    /* dJ sigma F^{-T} + J (dsigma F^{-T} + sigma dF^{-T}), sigma dF^{-T} = -(sigma k_j) (x) (K e_c) */
+    for (PetscInt k = 0; k < FSI_DIM; k++) r->f1[i][k] = dJ * SKt[i][k] + st->J * (2 * dmu * DKt[i][k] + 2 * st->mu * dDKt[i][k] - Sk[j][i] * K[k][c]);
+  }
+  r->fq = -(dJ * T2Trace(st->G) + st->J * tr_dG) - par->pressure_penalty * dJ * pt->p;
+}
+
+void FsiFluidTangentAt(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool with_xi, FsiFluidTangent *T)
+{
+  const PetscReal(*K)[FSI_DIM] = (const PetscReal(*)[FSI_DIM])st->Finv;
+  PetscReal DKt[FSI_DIM][FSI_DIM], SKt[FSI_DIM][FSI_DIM], Sk[FSI_DIM][FSI_DIM];
+
+  T2MulT(st->D, K, DKt);     /* D F^{-T} */
+  T2MulT(st->sigma, K, SKt); /* sigma F^{-T} */
+  T2MulT(K, st->sigma, Sk);  /* Sk[j][i] = (sigma k_j)_i */
+  memset(T, 0, sizeof *T);
+  for (PetscInt i = 0; i < FSI_DIM; i++)
+    for (PetscInt k = 0; k < FSI_DIM; k++) T->p.f1[i][k] = -st->J * K[k][i];
+  T->p.fq = -par->pressure_penalty * st->J;
+  for (PetscInt c = 0; c < FSI_DIM; c++) {
+    for (PetscInt i = 0; i < FSI_DIM; i++) T->v_value[c].f0[i] = st->J * par->rho * ((var->convection_lagged ? 0 : st->G[i][c]) + (i == c ? shift : 0));
+    for (PetscInt j = 0; j < FSI_DIM; j++) TangentVelocityGradient(par, st, DKt, c, j, &T->v_grad[c][j]);
+  }
+  if (!with_xi) return;
+  for (PetscInt c = 0; c < FSI_DIM; c++) {
+    for (PetscInt i = 0; i < FSI_DIM; i++) T->xi_value[c].f0[i] = var->mesh_velocity_given ? 0 : -st->J * par->rho * shift * st->G[i][c];
+    for (PetscInt j = 0; j < FSI_DIM; j++) TangentMeshGradient(par, pt, st, DKt, SKt, Sk, c, j, &T->xi_grad[c][j]);
+  }
+}
+
 PetscReal FsiFluidMaxShear(const FsiFluidState *st)
 {
   return T2MaxShear(st->sigma);
