@@ -8,6 +8,13 @@
 #include <stenofsi/problem.h>
 #include <stenofsi/fe.h>
 
+/* The basis at quadrature point q of an owned cell's reference coordinates, from its kept
+ * geometry (problem.h, cell_geometry). */
+static inline void FsiCellBasisAt(FsiProblem prob, PetscInt c, PetscInt q, FsiPointBasis *pb)
+{
+  FsiBasisFromGeometry(&prob->tab, q, &prob->cell_geometry[c * prob->tab.q.n + q], pb);
+}
+
 /* The fluid kernel's point values in a fluid cell at basis pb: interpolated unknowns, their
  * time derivatives, the given fields and the given viscosity coefficient mu_given. */
 PetscErrorCode FsiCellFluidPoint(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscReal mu_given, const FsiPointBasis *pb, FsiFluidPoint *pt);
@@ -23,9 +30,10 @@ PetscErrorCode FsiCellJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, F
  * q FSI_SOLID_P_SLOT + i.  PETSC_FALSE at an inadmissible state (J <= 0, or an inverted cell).
  * With inertia (par->inertia): xi_tt the acceleration at the nodes (NULL: none, a zero
  * acceleration) and mass_shift = d xi_tt / d xi (the scheme's shift squared; 0: none); t the
- * time (s) of a ramped body force. */
-PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re);
-PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift, PetscReal *Ke);
+ * time (s) of a ramped body force.  geometry: xe's geometry at the rule's points when kept
+ * (the wall's reference cells), NULL: computed from xe. */
+PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re);
+PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift, PetscReal *Ke);
 
 /* The arrays a cell gather (FsiCellGather) reads for state U under ctx: U scattered into
  * prob->U_loc, the time derivative's reference states, the given fields; restored after. */

@@ -77,6 +77,16 @@ typedef struct {
 
 /* At quadrature point q of a tabulated rule; PETSC_FALSE if the map is not positive there. */
 PetscBool FsiBasisAtQuadrature(const FsiTabulation *tab, PetscInt q, const PetscReal xe[FSI_P2_NB][FSI_DIM], FsiPointBasis *pb);
+/* At quadrature point q from the geometry there (a cell's kept reference geometry). */
+static inline void FsiBasisFromGeometry(const FsiTabulation *tab, PetscInt q, const FsiPointGeometry *g, FsiPointBasis *pb)
+{
+  pb->wdet = g->wdet;
+  for (PetscInt a = 0; a < FSI_P2_NB; a++) {
+    pb->N2[a] = tab->N2[q][a];
+    for (PetscInt d = 0; d < FSI_DIM; d++) pb->dN2x[a][d] = g->dN2x[a][d];
+  }
+  for (PetscInt i = 0; i < FSI_P1_NB; i++) pb->N1[i] = tab->N1[q][i];
+}
 /* At reference point xi (weight 1: wdet is the Jacobian determinant). */
 PetscBool FsiBasisAtPoint(const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_DIM], FsiPointBasis *pb);
 

@@ -163,7 +163,7 @@ static PetscErrorCode FluidCellIntegrals(FsiProblem prob, const FsiAssemblyConte
   *ok = PETSC_TRUE;
   for (PetscInt q = 0; q < prob->tab.q.n && *ok; q++) {
     FsiPointBasis pb;
-    *ok = FsiBasisAtQuadrature(&prob->tab, q, cell->X, &pb);
+    FsiCellBasisAt(prob, cell->cell, q, &pb);
     if (*ok && Re) PetscCall(FluidPointResidual(prob, ctx, cell, q, &pb, mode, Re, ok));
     if (*ok && Ke) PetscCall(FluidPointJacobian(prob, ctx, cell, q, &pb, (PetscBool)(ale && !cached), Ke, ok));
   }
@@ -190,13 +190,21 @@ static void SolidPoint(const FsiPointBasis *pb, const PetscReal xi[FSI_P2_NB][FS
     for (PetscInt i = 0; i < FSI_DIM; i++) pt->xi_tt[i] = 0;
 }
 
-PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re)
+/* The basis at point k of a solid cell's rule, from its kept geometry or from xe. */
+static PetscBool SolidBasis(const FsiTabulation *tab, const FsiPointGeometry *geometry, PetscInt k, const PetscReal xe[FSI_P2_NB][FSI_DIM], FsiPointBasis *pb)
+{
+  if (!geometry) return FsiBasisAtQuadrature(tab, k, xe, pb);
+  FsiBasisFromGeometry(tab, k, &geometry[k], pb);
+  return PETSC_TRUE;
+}
+
+PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re)
 {
   for (PetscInt k = 0; k < tab->q.n; k++) {
     FsiPointBasis pb;
     FsiSolidPoint pt;
     PetscReal     f0[FSI_DIM], f1[FSI_DIM][FSI_DIM], fq;
-    if (!FsiBasisAtQuadrature(tab, k, xe, &pb)) return PETSC_FALSE;
+    if (!SolidBasis(tab, geometry, k, xe, &pb)) return PETSC_FALSE;
     SolidPoint(&pb, xi, q, xi_tt, t, &pt);
     if (!FsiSolidResidual(par, &pt, f0, f1, &fq)) return PETSC_FALSE;
     FsiContractVector(mode, pb.wdet, f0, (const PetscReal(*)[FSI_DIM])f1, &pb, Re);
@@ -205,7 +213,7 @@ PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *t
   return PETSC_TRUE;
 }
 
-PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift, PetscReal *Ke)
+PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift, PetscReal *Ke)
 {
   const PetscInt  nslots = q ? FSI_SOLID_P_SLOT + FSI_P1_NB : FSI_VEC_SLOTS;
   const PetscReal mass   = FsiSolidMassCoefficient(par, mass_shift);
@@ -219,7 +227,7 @@ PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *ta
     memset(A, 0, sizeof A); /* the law's f0 is zero, and M's but for the mass */
     memset(&Ap, 0, sizeof Ap);
     memset(M, 0, sizeof M);
-    if (!FsiBasisAtQuadrature(tab, k, xe, &pb)) return PETSC_FALSE;
+    if (!SolidBasis(tab, geometry, k, xe, &pb)) return PETSC_FALSE;
     SolidPoint(&pb, xi, q, NULL, 0, &pt);
     for (PetscInt c = 0; c < FSI_DIM; c++) {
       M[c].f0[c] = mass;
@@ -247,7 +255,7 @@ static PetscErrorCode SolidCellResidual(FsiProblem prob, const FsiAssemblyContex
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   if (!ctx->mask.solid) PetscFunctionReturn(0);
-  *ok = FsiSolidCellResidual(&prob->solid[cell->region], &prob->tab, cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? (const PetscReal(*)[FSI_DIM])cell->xi_tt : NULL, ctx->time->t, mode, Re);
+  *ok = FsiSolidCellResidual(&prob->solid[cell->region], &prob->tab, &prob->cell_geometry[cell->cell * prob->tab.q.n], cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? (const PetscReal(*)[FSI_DIM])cell->xi_tt : NULL, ctx->time->t, mode, Re);
   PetscFunctionReturn(0);
 }
 
@@ -256,7 +264,7 @@ static PetscErrorCode SolidCellJacobian(FsiProblem prob, const FsiAssemblyContex
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   if (!ctx->mask.solid) PetscFunctionReturn(0);
-  *ok = FsiSolidCellTangent(&prob->solid[cell->region], &prob->tab, cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? cell->shift * cell->shift : 0, Ke);
+  *ok = FsiSolidCellTangent(&prob->solid[cell->region], &prob->tab, &prob->cell_geometry[cell->cell * prob->tab.q.n], cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? cell->shift * cell->shift : 0, Ke);
   PetscFunctionReturn(0);
 }
 

@@ -266,6 +266,16 @@ PetscBool FsiElementLocate(const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscRe
   return (PetscBool)(xi[0] >= -tol && xi[1] >= -tol && xi[0] + xi[1] <= 1 + tol);
 }
 
+PetscBool FsiElementGeometryAt(const FsiTabulation *tab, PetscInt q, const PetscReal xe[FSI_P2_NB][FSI_DIM], FsiPointGeometry *g)
+{
+  PetscReal Jac[FSI_DIM][FSI_DIM], detJ, invJ[FSI_DIM][FSI_DIM];
+  FsiElementMap(xe, (const PetscReal(*)[FSI_DIM])tab->dN2[q], Jac, &detJ, invJ);
+  g->wdet = tab->q.w[q] * detJ;
+  if (!(detJ > 0)) return PETSC_FALSE;
+  FsiElementGradients(FSI_P2_NB, (const PetscReal(*)[FSI_DIM])tab->dN2[q], (const PetscReal(*)[FSI_DIM])invJ, g->dN2x);
+  return PETSC_TRUE;
+}
+
 PetscErrorCode FsiTabulationCreate(PetscInt degree, FsiTabulation *tab)
 {
   PetscFunctionBeginUser;

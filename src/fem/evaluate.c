@@ -42,7 +42,7 @@ static PetscErrorCode FluidPointValues(FsiProblem prob, Vec U, PetscBool use_lag
       FsiPointBasis  pb;
       FsiFluidPoint  pt;
       FsiFluidState  st;
-      PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, cell.X, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+      FsiCellBasisAt(prob, c, q, &pb);
       PetscCall(FsiCellFluidPoint(prob, &ctx, &cell, use_lagged ? prob->mu_point[i] : 0, &pb, &pt));
       PetscCheck(FsiFluidSetup(&prob->fluid, &ctx.variant, &pt, &st), PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted cell %" PetscInt_FMT " in an accepted state", c);
       if (gamma2) gamma2[i] = st.gamma2;
@@ -143,17 +143,10 @@ PetscErrorCode FsiProblemAcceptStep(FsiProblem prob, Vec U)
  * history's point of weight q is c * nq + q. */
 static PetscErrorCode FluidCellWeights(FsiProblem prob, PetscInt c, PetscReal w[], PetscBool *owned)
 {
-  PetscReal xe[FSI_P2_NB][FSI_DIM];
-
   PetscFunctionBeginUser;
   *owned = OwnedFluidCell(prob, c);
   if (!*owned) PetscFunctionReturn(0);
-  FsiMeshCellCoordinates(prob->mesh, c, xe);
-  for (PetscInt q = 0; q < prob->tab.q.n; q++) {
-    FsiPointBasis pb;
-    PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
-    w[q] = pb.wdet;
-  }
+  for (PetscInt q = 0; q < prob->tab.q.n; q++) w[q] = prob->cell_geometry[c * prob->tab.q.n + q].wdet;
   PetscFunctionReturn(0);
 }
 
@@ -236,7 +229,7 @@ PetscErrorCode FsiProblemCheckAdmissible(FsiProblem prob, Vec U, PetscBool *admi
     for (PetscInt q = 0; q < prob->tab.q.n && !bad; q++) {
       FsiPointBasis pb;
       PetscReal     u[FSI_DIM], H[FSI_DIM][FSI_DIM];
-      PetscCheck(FsiBasisAtQuadrature(&prob->tab, q, cell.X, &pb), PETSC_COMM_SELF, PETSC_ERR_PLIB, "degenerate cell %" PetscInt_FMT, c);
+      FsiCellBasisAt(prob, c, q, &pb);
       FsiInterpolateVector(&pb, cell.xi, u, H);
       if (!(1 + T2DetIPlusMinusOne(H) > 0)) {
         bad = 1;
@@ -322,16 +315,16 @@ static PetscReal Dot(const PetscReal a[FSI_DIM], const PetscReal b[FSI_DIM])
 
 /* One solid cell's kinetic energy, strain energy and body-force potential at its quadrature
  * points (the strain energy less the law's value at rest: the paper law's C0 is a constant). */
-static void WallCellEnergies(const FsiSolidParams *par, const FsiTabulation *tab, const FsiCell *cell, PetscReal t, PetscReal e[3])
+static void WallCellEnergies(FsiProblem prob, const FsiSolidParams *par, const FsiCell *cell, PetscReal t, PetscReal e[3])
 {
   const PetscReal gf = FsiSolidGravityFactor(par, t);
   const FsiSolidPoint rest = {{{0}}, 0, {0}, 0};
   const PetscReal     W0   = FsiSolidEnergy(par, &rest);
-  for (PetscInt q = 0; q < tab->q.n; q++) {
+  for (PetscInt q = 0; q < prob->tab.q.n; q++) {
     FsiPointBasis pb;
     FsiSolidPoint pt = rest;
     PetscReal     xi[FSI_DIM], v[FSI_DIM];
-    if (!FsiBasisAtQuadrature(tab, q, cell->X, &pb)) continue;
+    FsiCellBasisAt(prob, cell->cell, q, &pb);
     FsiInterpolateVector(&pb, cell->xi, xi, pt.grad_xi);
     FsiInterpolateVectorValue(&pb, cell->xi_t, v);
     if (cell->has_phs) pt.p = FsiInterpolateScalar(&pb, cell->phs);
@@ -354,7 +347,7 @@ PetscErrorCode FsiProblemWallEnergies(FsiProblem prob, const FsiTimeDerivative *
     FsiCell cell;
     if (prob->part.cell_owner[c] != prob->part.rank || mesh->regions[mesh->cell_region[c]].kind != FSI_REGION_SOLID) continue;
     FsiCellGather(prob->layout, &src, c, prob->region_incompressible[mesh->cell_region[c]], &cell);
-    WallCellEnergies(&prob->solid[cell.region], &prob->tab, &cell, td->t, energy);
+    WallCellEnergies(prob, &prob->solid[cell.region], &cell, td->t, energy);
   }
   PetscCall(FsiCellSourceRestore(prob, &ctx, &src));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, energy, 3, MPIU_REAL, MPIU_SUM, prob->comm));

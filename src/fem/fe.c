@@ -124,13 +124,9 @@ void FsiCellCoordinates(const FsiCell *cell, const PetscReal d[FSI_P2_NB][FSI_DI
 
 PetscBool FsiBasisAtQuadrature(const FsiTabulation *tab, PetscInt q, const PetscReal xe[FSI_P2_NB][FSI_DIM], FsiPointBasis *pb)
 {
-  PetscReal Jac[FSI_DIM][FSI_DIM], detJ, invJ[FSI_DIM][FSI_DIM];
-  FsiElementMap(xe, (const PetscReal(*)[FSI_DIM])tab->dN2[q], Jac, &detJ, invJ);
-  if (!(detJ > 0)) return PETSC_FALSE;
-  pb->wdet = tab->q.w[q] * detJ;
-  FsiElementGradients(FSI_P2_NB, (const PetscReal(*)[FSI_DIM])tab->dN2[q], (const PetscReal(*)[FSI_DIM])invJ, pb->dN2x);
-  for (PetscInt a = 0; a < FSI_P2_NB; a++) pb->N2[a] = tab->N2[q][a];
-  for (PetscInt i = 0; i < FSI_P1_NB; i++) pb->N1[i] = tab->N1[q][i];
+  FsiPointGeometry g;
+  if (!FsiElementGeometryAt(tab, q, xe, &g)) return PETSC_FALSE;
+  FsiBasisFromGeometry(tab, q, &g, pb);
   return PETSC_TRUE;
 }
 

@@ -260,7 +260,7 @@ static PetscErrorCode AssembleCells(FsiRupture r, const PetscScalar *u)
     ZoneCellCoordinates(r, u, c, xe);
     ZoneCellDofs(r, c, dofs);
     PetscCall(PetscArrayzero(Ke, FSI_MAX_SLOTS * FSI_MAX_SLOTS));
-    PetscCheck(FsiSolidCellTangent(&r->clot, tab, (const PetscReal(*)[FSI_DIM])xe, zero, qzero, 0, Ke), PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted zone cell %" PetscInt_FMT, c);
+    PetscCheck(FsiSolidCellTangent(&r->clot, tab, NULL, (const PetscReal(*)[FSI_DIM])xe, zero, qzero, 0, Ke), PETSC_COMM_SELF, PETSC_ERR_PLIB, "inverted zone cell %" PetscInt_FMT, c);
     for (PetscInt i = 0; i < ZONE_SLOTS; i++)
       for (PetscInt j = 0; j < ZONE_SLOTS; j++) Kz[i * ZONE_SLOTS + j] = Ke[i * FSI_MAX_SLOTS + j];
     for (PetscInt q = 0; q < tab->q.n && r->body_force; q++) {
