@@ -2,6 +2,16 @@
 #include <stenofsi/cells.h>
 #include <stenofsi/tensor2.h>
 
+/* The combination per trial function is inlined into each of its callers, where the fixed
+ * trip counts unroll and a non-NULL value folds: left to its heuristics the compiler keeps it
+ * out of line, and the fluid Jacobian takes 13 % longer (19.8 against 17.6 ms a call on the
+ * paper case, the same values bit for bit). */
+#if PetscHasAttribute(always_inline)
+  #define FSI_ALWAYS_INLINE __attribute__((always_inline))
+#else
+  #define FSI_ALWAYS_INLINE
+#endif
+
 PetscErrorCode FsiCellFluidPoint(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscReal mu_given, const FsiPointBasis *pb, FsiFluidPoint *pt)
 {
   PetscFunctionBeginUser;
@@ -63,7 +73,7 @@ static PetscErrorCode FluidPointResidual(FsiProblem prob, const FsiAssemblyConte
  * value does not enter) and unit gradients: N value[c] + sum_j dN_j grad[c][j].  The
  * linearisations are linear in the direction, so this is their response to the trial
  * function itself. */
-static void VectorTrialIntegrand(const FsiIntegrand *value, const FsiIntegrand grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
+static inline FSI_ALWAYS_INLINE void VectorTrialIntegrand(const FsiIntegrand *value, const FsiIntegrand grad[FSI_DIM][FSI_DIM], PetscReal N, const PetscReal dN[FSI_DIM], PetscInt c, PetscInt s, FsiSlotIntegrands *R)
 {
   for (PetscInt i = 0; i < FSI_DIM; i++) {
     PetscReal f0 = value ? N * value[c].f0[i] : 0;
