@@ -147,16 +147,10 @@ static double FluidTangentCheck(const FluidConfig *cfg, unsigned long *s)
         else d.grad_xi[c][j] = 1;
         r = j < 0 ? &T.xi_value[c] : &T.xi_grad[c][j];
       }
-      PetscReal d0[2], d1[2][2], dq;
-      double    A[7], B[7];
-      FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, &pt, &st, &d, d0, d1, &dq);
-      A[0] = d0[0];
-      A[1] = d0[1];
-      A[2] = d1[0][0];
-      A[3] = d1[0][1];
-      A[4] = d1[1][0];
-      A[5] = d1[1][1];
-      A[6] = dq;
+      FsiIntegrand general;
+      double       A[7], B[7];
+      FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, &pt, &st, &d, general.f0, general.f1, &general.fq);
+      PackIntegrand(&general, A);
       PackIntegrand(r, B);
       worst = PetscMax(worst, RelErr(A, B, 7));
     }

@@ -32,8 +32,10 @@ PetscErrorCode FsiCellJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, F
  * acceleration) and mass_shift = d xi_tt / d xi (the scheme's shift squared; 0: none); t the
  * time (s) of a ramped body force.  geometry: xe's geometry at the rule's points when kept
  * (the wall's reference cells), NULL: computed from xe. */
-PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re);
-PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift, PetscReal *Ke);
+PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q,
+                               const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re);
+PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift,
+                              PetscReal *Ke);
 
 /* The arrays a cell gather (FsiCellGather) reads for state U under ctx: U scattered into
  * prob->U_loc, the time derivative's reference states, the given fields; restored after. */

@@ -7,9 +7,9 @@
  * out of line, and the fluid Jacobian takes 13 % longer (19.8 against 17.6 ms a call on the
  * paper case, the same values bit for bit). */
 #if PetscHasAttribute(always_inline)
-  #define FSI_ALWAYS_INLINE __attribute__((always_inline))
+#define FSI_ALWAYS_INLINE __attribute__((always_inline))
 #else
-  #define FSI_ALWAYS_INLINE
+#define FSI_ALWAYS_INLINE
 #endif
 
 PetscErrorCode FsiCellFluidPoint(FsiProblem prob, const FsiAssemblyContext *ctx, const FsiCell *cell, PetscReal mu_given, const FsiPointBasis *pb, FsiFluidPoint *pt)
@@ -132,7 +132,7 @@ static PetscErrorCode FluidMomentumJacobian(FsiProblem prob, const FsiAssemblyCo
 static void AleJacobian(FsiProblem prob, const FsiCell *cell, const FsiPointBasis *pb, PetscReal *Ke)
 {
   PetscReal         u[FSI_DIM], H[FSI_DIM][FSI_DIM];
-  FsiIntegrand          A[FSI_DIM][FSI_DIM];
+  FsiIntegrand      A[FSI_DIM][FSI_DIM];
   FsiSlotIntegrands R;
 
   memset(A, 0, sizeof A); /* the extension's f0 and fq are zero */
@@ -208,7 +208,8 @@ static PetscBool SolidBasis(const FsiTabulation *tab, const FsiPointGeometry *ge
   return PETSC_TRUE;
 }
 
-PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re)
+PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q,
+                               const PetscReal (*xi_tt)[FSI_DIM], PetscReal t, FsiContractMode mode, PetscReal *Re)
 {
   for (PetscInt k = 0; k < tab->q.n; k++) {
     FsiPointBasis pb;
@@ -223,7 +224,8 @@ PetscBool FsiSolidCellResidual(const FsiSolidParams *par, const FsiTabulation *t
   return PETSC_TRUE;
 }
 
-PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift, PetscReal *Ke)
+PetscBool FsiSolidCellTangent(const FsiSolidParams *par, const FsiTabulation *tab, const FsiPointGeometry *geometry, const PetscReal xe[FSI_P2_NB][FSI_DIM], const PetscReal xi[FSI_P2_NB][FSI_DIM], const PetscReal *q, PetscReal mass_shift,
+                              PetscReal *Ke)
 {
   const PetscInt  nslots = q ? FSI_SOLID_P_SLOT + FSI_P1_NB : FSI_VEC_SLOTS;
   const PetscReal mass   = FsiSolidMassCoefficient(par, mass_shift);
@@ -265,7 +267,8 @@ static PetscErrorCode SolidCellResidual(FsiProblem prob, const FsiAssemblyContex
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   if (!ctx->mask.solid) PetscFunctionReturn(0);
-  *ok = FsiSolidCellResidual(&prob->solid[cell->region], &prob->tab, &prob->cell_geometry[cell->cell * prob->tab.q.n], cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? (const PetscReal(*)[FSI_DIM])cell->xi_tt : NULL, ctx->time->t, mode, Re);
+  *ok = FsiSolidCellResidual(&prob->solid[cell->region], &prob->tab, &prob->cell_geometry[cell->cell * prob->tab.q.n], cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? (const PetscReal(*)[FSI_DIM])cell->xi_tt : NULL,
+                             ctx->time->t, mode, Re);
   PetscFunctionReturn(0);
 }
 

@@ -317,7 +317,7 @@ static PetscReal Dot(const PetscReal a[FSI_DIM], const PetscReal b[FSI_DIM])
  * points (the strain energy less the law's value at rest: the paper law's C0 is a constant). */
 static void WallCellEnergies(FsiProblem prob, const FsiSolidParams *par, const FsiCell *cell, PetscReal t, PetscReal e[3])
 {
-  const PetscReal gf = FsiSolidGravityFactor(par, t);
+  const PetscReal     gf   = FsiSolidGravityFactor(par, t);
   const FsiSolidPoint rest = {{{0}}, 0, {0}, 0};
   const PetscReal     W0   = FsiSolidEnergy(par, &rest);
   for (PetscInt q = 0; q < prob->tab.q.n; q++) {

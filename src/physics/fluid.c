@@ -149,7 +149,7 @@ void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidVariant *var, P
  * Each is FsiFluidLinearized's formula with the vanishing terms left out. */
 static void TangentVelocityGradient(const FsiFluidParams *par, const FsiFluidState *st, const PetscReal DKt[FSI_DIM][FSI_DIM], PetscInt c, PetscInt j, FsiIntegrand *r)
 {
-  const PetscReal(*K)[FSI_DIM] = (const PetscReal(*)[FSI_DIM])st->Finv;
+  const PetscReal(*K)[FSI_DIM]   = (const PetscReal(*)[FSI_DIM])st->Finv;
   PetscReal dG[FSI_DIM][FSI_DIM] = {{0}}, dD[FSI_DIM][FSI_DIM], dDKt[FSI_DIM][FSI_DIM], kc = 0;
 
   for (PetscInt b = 0; b < FSI_DIM; b++) {
@@ -166,7 +166,8 @@ static void TangentVelocityGradient(const FsiFluidParams *par, const FsiFluidSta
   r->fq = -st->J * K[j][c];
 }
 
-static void TangentMeshGradient(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, const PetscReal DKt[FSI_DIM][FSI_DIM], const PetscReal SKt[FSI_DIM][FSI_DIM], const PetscReal Sk[FSI_DIM][FSI_DIM], PetscInt c, PetscInt j, FsiIntegrand *r)
+static void TangentMeshGradient(const FsiFluidParams *par, const FsiFluidPoint *pt, const FsiFluidState *st, const PetscReal DKt[FSI_DIM][FSI_DIM], const PetscReal SKt[FSI_DIM][FSI_DIM], const PetscReal Sk[FSI_DIM][FSI_DIM], PetscInt c, PetscInt j,
+                                FsiIntegrand *r)
 {
   const PetscReal(*K)[FSI_DIM] = (const PetscReal(*)[FSI_DIM])st->Finv;
   const PetscReal dJ           = st->J * K[j][c];
