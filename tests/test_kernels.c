@@ -233,6 +233,11 @@ int main(int argc, char **argv)
     {"fluid: steady, Carreau", {.rho = 1056, .visc = &carreau}, {PETSC_FALSE, PETSC_FALSE, PETSC_FALSE}, 0},
     {"fluid: transient, Newtonian, pressure penalty", {.rho = 1000, .pressure_penalty = 1e-3, .visc = &newton}, {PETSC_FALSE, PETSC_FALSE, PETSC_FALSE}, 1 / 1e-3},
     {"fluid: partitioned variant (lagged mu, Oseen, given w)", {.rho = 1056, .visc = &carreau}, {PETSC_TRUE, PETSC_TRUE, PETSC_TRUE}, 1 / 0.01},
+    /* one variant flag at a time (the first is the monolithic solve with a history law), so
+     * that a response reading the wrong flag cannot pass */
+    {"fluid: lagged mu only (a history law, monolithic)", {.rho = 1056, .pressure_penalty = 1e-3, .visc = &carreau}, {PETSC_TRUE, PETSC_FALSE, PETSC_FALSE}, 1 / 0.01},
+    {"fluid: Oseen convection only", {.rho = 1056, .visc = &carreau}, {PETSC_FALSE, PETSC_TRUE, PETSC_FALSE}, 1 / 0.01},
+    {"fluid: given mesh velocity only", {.rho = 1056, .visc = &carreau}, {PETSC_FALSE, PETSC_FALSE, PETSC_TRUE}, 1 / 0.01},
   };
   for (size_t k = 0; k < sizeof variants / sizeof variants[0]; k++) {
     PetscCall(PetscSNPrintf(label, sizeof label, "%s (rel.)", variants[k].name));

@@ -8,11 +8,11 @@
 #include <stenofsi/problem.h>
 #include <stenofsi/fe.h>
 
-/* The basis at quadrature point q of an owned cell's reference coordinates, from its kept
- * geometry (problem.h, cell_geometry). */
+/* The basis at quadrature point q of cell c's reference coordinates, from its kept geometry
+ * (problem.h, cell_geometry). */
 static inline void FsiCellBasisAt(FsiProblem prob, PetscInt c, PetscInt q, FsiPointBasis *pb)
 {
-  FsiBasisFromGeometry(&prob->tab, q, &prob->cell_geometry[c * prob->tab.q.n + q], pb);
+  FsiBasisFromGeometry(&prob->tab, q, &prob->cell_geometry[(size_t)c * prob->tab.q.n + q], pb);
 }
 
 /* The fluid kernel's point values in a fluid cell at basis pb: interpolated unknowns, their

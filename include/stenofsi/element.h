@@ -47,12 +47,13 @@ PetscErrorCode FsiTabulationCreate(PetscInt degree, FsiTabulation *tab);
 
 /* A mapped cell's geometry at point q of a tabulated rule: the weight times the map's
  * Jacobian determinant and the P2 gradients with respect to the node coordinates.  The
- * assembly keeps it for every cell's reference coordinates (problem.h, cell_geometry): the
+ * problem keeps it for every cell's reference coordinates (problem.h, cell_geometry): the
  * reference mesh does not move, and the map's inverse is then not taken at every residual. */
 typedef struct {
   PetscReal wdet, dN2x[FSI_P2_NB][FSI_DIM];
 } FsiPointGeometry;
-/* PETSC_FALSE if the map is not positive there (g then holds the determinant only). */
+/* PETSC_FALSE if the map is not positive there (g->wdet then holds w_q det J only, g->dN2x
+ * is not set). */
 PetscBool FsiElementGeometryAt(const FsiTabulation *tab, PetscInt q, const PetscReal xe[FSI_P2_NB][FSI_DIM], FsiPointGeometry *g);
 
 void FsiP2Basis(const PetscReal xi[FSI_DIM], PetscReal N[FSI_P2_NB], PetscReal dN[FSI_P2_NB][FSI_DIM]);

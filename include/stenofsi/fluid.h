@@ -87,11 +87,12 @@ void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidVariant *var, P
  * Jacobian combines them per trial function, linearity in the direction making that its
  * response.  Equal to the FsiFluidLinearized calls to rounding (tests/test_kernels.c), at a
  * fraction of their cost: the Jacobian assembly's hottest kernel.  with_xi: also the mesh
- * displacement's responses (not read when the geometry is given). */
+ * displacement's responses (not read when the geometry is given); shift: as
+ * FsiFluidLinearized's u_tShift. */
 typedef struct {
   FsiIntegrand v_value[FSI_DIM], v_grad[FSI_DIM][FSI_DIM], p, xi_value[FSI_DIM], xi_grad[FSI_DIM][FSI_DIM];
 } FsiFluidTangent;
-void FsiFluidTangentAt(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal u_tShift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool with_xi, FsiFluidTangent *T);
+void FsiFluidTangentAt(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, PetscBool with_xi, FsiFluidTangent *T);
 /* Cauchy stress and the paper's maximum shear stress at the point. */
 PetscReal FsiFluidMaxShear(const FsiFluidState *st);
 

@@ -131,8 +131,9 @@ struct _n_FsiProblem {
   PetscReal  mu_point_time;   /* the time the coefficients are for (s) */
   FsiHistory history;         /* per-point history and time averages (history.h) */
   PetscReal *ale_cell_factor; /* [ncells] */
-  /* [ncells][nq] the owned cells' reference geometry at the rule's points (element.h), for
-   * every integral on the reference mesh: 104 bytes a point in 2D */
+  /* [ncells][nq] every cell's reference geometry at the rule's points (element.h), for every
+   * integral on the reference mesh (the mesh is replicated: every rank holds all of it, and
+   * checks all of it alike): 104 bytes a point in 2D */
   FsiPointGeometry *cell_geometry;
   /* A linear extension's block (FsiAleIsLinear): the ALE rows of each owned fluid cell's
    * Jacobian (FSI_VEC_SLOTS x FSI_VEC_SLOTS, the mesh displacement's columns; the others are

@@ -2,7 +2,8 @@
  * cell (post-processing), at every quadrature point (the history law's shear rates, the
  * accepted step's viscosity and speed), the cell means of the time averages, the
  * admissibility of a state, and the forces on boundaries from the residual.  Every loop
- * gathers its cells and evaluates its bases with the core (fe.h). */
+ * gathers its cells with the core (fe.h); the bases at quadrature points come from the
+ * cells' kept reference geometry (cells.h), at other points from the core. */
 #include <stenofsi/cells.h>
 #include <stenofsi/tensor2.h>
 
@@ -146,7 +147,7 @@ static PetscErrorCode FluidCellWeights(FsiProblem prob, PetscInt c, PetscReal w[
   PetscFunctionBeginUser;
   *owned = OwnedFluidCell(prob, c);
   if (!*owned) PetscFunctionReturn(0);
-  for (PetscInt q = 0; q < prob->tab.q.n; q++) w[q] = prob->cell_geometry[c * prob->tab.q.n + q].wdet;
+  for (PetscInt q = 0; q < prob->tab.q.n; q++) w[q] = prob->cell_geometry[(size_t)c * prob->tab.q.n + q].wdet;
   PetscFunctionReturn(0);
 }
 

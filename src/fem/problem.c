@@ -353,14 +353,17 @@ PetscErrorCode FsiProblemSetUp(FsiProblem prob)
   }
   /* a history law (modified Carreau) is a coefficient of each step, from the previous state */
   if (FsiViscosityLawOf(&prob->visc)->lagged) prob->viscosity_lagged = PETSC_TRUE;
-  /* the reference geometry: the mesh was checked for inverted cells when read (mesh.c) */
+  /* the reference geometry, on every rank for every cell (the mesh is replicated), so that
+   * a cell the map folds at a quadrature point stops every rank alike: the check when the
+   * mesh is read (mesh.c) tests the map at the nodes and the centroid only */
   PetscCall(PetscMalloc1((size_t)mesh->ncells * prob->tab.q.n, &prob->cell_geometry));
   for (PetscInt c = 0; c < mesh->ncells; c++) {
     PetscReal xe[FSI_P2_NB][FSI_DIM];
-    if (prob->part.cell_owner[c] != prob->part.rank) continue;
     FsiMeshCellCoordinates(mesh, c, xe);
-    for (PetscInt q = 0; q < prob->tab.q.n; q++)
-      PetscCheck(FsiElementGeometryAt(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, &prob->cell_geometry[c * prob->tab.q.n + q]), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "mesh cell %" PetscInt_FMT " is inverted or degenerate at a quadrature point (weighted Jacobian determinant %g)", c, (double)prob->cell_geometry[c * prob->tab.q.n + q].wdet);
+    for (PetscInt q = 0; q < prob->tab.q.n; q++) {
+      FsiPointGeometry *g = &prob->cell_geometry[(size_t)c * prob->tab.q.n + q];
+      PetscCheck(FsiElementGeometryAt(&prob->tab, q, (const PetscReal(*)[FSI_DIM])xe, g), prob->comm, PETSC_ERR_ARG_WRONG, "mesh cell %" PetscInt_FMT " is inverted or degenerate at a quadrature point (weighted Jacobian determinant %g)", c, (double)g->wdet);
+    }
   }
   PetscCall(PetscMalloc1(mesh->ncells, &prob->ale_cell_factor));
   for (PetscInt c = 0; c < mesh->ncells; c++) {
