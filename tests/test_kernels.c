@@ -78,36 +78,6 @@ static void FluidPerturb(const FluidConfig *cfg, FsiFluidPoint *pt, const FsiFlu
   pt->p += eps * d->p;
 }
 
-/* The specialised velocity and pressure paths against the general linearisation. */
-static double FluidSpecialisedCheck(const FluidConfig *cfg, unsigned long *s)
-{
-  double worst = 0;
-  for (int k = 0; k < NSTATES; k++) {
-    FsiFluidPoint     pt;
-    FsiFluidState     st;
-    FsiFluidDirection d;
-    RandomFluidPoint(s, cfg, &pt);
-    FsiFluidSetup(&cfg->par, &cfg->var, &pt, &st);
-    for (int kind = 1; kind <= 2; kind++) {
-      PetscMemzero(&d, sizeof d);
-      if (kind == 1) {
-        for (int i = 0; i < 2; i++) {
-          d.v[i] = 0.1 * TestRandom(s);
-          for (int j = 0; j < 2; j++) d.grad_v[i][j] = 50 * TestRandom(s);
-        }
-      } else d.p = 5 * TestRandom(s);
-      PetscReal a0[2], a1[2][2], aq, b0[2], b1[2][2], bq;
-      d.only = FSI_FLUID_DIR_ANY;
-      FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, &pt, &st, &d, a0, a1, &aq);
-      d.only = kind == 1 ? FSI_FLUID_DIR_V : FSI_FLUID_DIR_P;
-      FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, &pt, &st, &d, b0, b1, &bq);
-      double A[7] = {a0[0], a0[1], a1[0][0], a1[0][1], a1[1][0], a1[1][1], aq}, B[7] = {b0[0], b0[1], b1[0][0], b1[0][1], b1[1][0], b1[1][1], bq};
-      worst = PetscMax(worst, RelErr(A, B, 7));
-    }
-  }
-  return worst;
-}
-
 static void PackIntegrand(const FsiIntegrand *r, double a[7])
 {
   a[0] = r->f0[0];
@@ -119,40 +89,43 @@ static void PackIntegrand(const FsiIntegrand *r, double a[7])
   a[6] = r->fq;
 }
 
+/* One unit response of the tangent against the general linearisation in its direction d. */
+static double UnitResponseError(const FluidConfig *cfg, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, const FsiIntegrand *r)
+{
+  FsiIntegrand general;
+  double       A[7], B[7];
+  FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, pt, st, d, general.f0, general.f1, &general.fq);
+  PackIntegrand(&general, A);
+  PackIntegrand(r, B);
+  return RelErr(A, B, 7);
+}
+
 /* The tangent (all unit responses in one call) against the general linearisation in each
- * unit direction: the unit values and gradients of v and xi, and a unit pressure. */
+ * unit direction: the unit values e_c and gradients e_c (x) e_j of v and of xi, a unit
+ * pressure. */
 static double FluidTangentCheck(const FluidConfig *cfg, unsigned long *s)
 {
   double worst = 0;
   for (int k = 0; k < NSTATES; k++) {
-    FsiFluidPoint   pt;
-    FsiFluidState   st;
-    FsiFluidTangent T;
+    FsiFluidPoint           pt;
+    FsiFluidState           st;
+    FsiFluidTangent         T;
+    const FsiFluidDirection unit_p = {.p = 1};
     RandomFluidPoint(s, cfg, &pt);
     FsiFluidSetup(&cfg->par, &cfg->var, &pt, &st);
     FsiFluidTangentAt(&cfg->par, &cfg->var, cfg->shift, &pt, &st, PETSC_TRUE, &T);
-    for (int unit = 0; unit < 13; unit++) {
-      FsiFluidDirection   d = {.only = FSI_FLUID_DIR_ANY};
-      const FsiIntegrand *r;
-      const int           c = unit < 12 ? (unit % 6) / 3 : 0, j = (unit % 6) % 3 - 1; /* j = -1: the value */
-      if (unit == 12) {
-        d.p = 1;
-        r   = &T.p;
-      } else if (unit < 6) {
-        if (j < 0) d.v[c] = 1;
-        else d.grad_v[c][j] = 1;
-        r = j < 0 ? &T.v_value[c] : &T.v_grad[c][j];
-      } else {
-        if (j < 0) d.xi[c] = 1;
-        else d.grad_xi[c][j] = 1;
-        r = j < 0 ? &T.xi_value[c] : &T.xi_grad[c][j];
+    worst = PetscMax(worst, UnitResponseError(cfg, &pt, &st, &unit_p, &T.p));
+    for (int c = 0; c < 2; c++) {
+      FsiFluidDirection dv = {.p = 0}, dxi = {.p = 0};
+      dv.v[c] = dxi.xi[c] = 1;
+      worst               = PetscMax(worst, UnitResponseError(cfg, &pt, &st, &dv, &T.v_value[c]));
+      worst               = PetscMax(worst, UnitResponseError(cfg, &pt, &st, &dxi, &T.xi_value[c]));
+      for (int j = 0; j < 2; j++) {
+        FsiFluidDirection gv = {.p = 0}, gxi = {.p = 0};
+        gv.grad_v[c][j] = gxi.grad_xi[c][j] = 1;
+        worst                               = PetscMax(worst, UnitResponseError(cfg, &pt, &st, &gv, &T.v_grad[c][j]));
+        worst                               = PetscMax(worst, UnitResponseError(cfg, &pt, &st, &gxi, &T.xi_grad[c][j]));
       }
-      FsiIntegrand general;
-      double       A[7], B[7];
-      FsiFluidLinearized(&cfg->par, &cfg->var, cfg->shift, &pt, &st, &d, general.f0, general.f1, &general.fq);
-      PackIntegrand(&general, A);
-      PackIntegrand(r, B);
-      worst = PetscMax(worst, RelErr(A, B, 7));
     }
   }
   return worst;
@@ -166,7 +139,6 @@ static double FluidCheck(const FluidConfig *cfg, unsigned long *s)
     FsiFluidDirection d;
     FsiFluidState     st;
     RandomFluidPoint(s, cfg, &pt);
-    d.only = FSI_FLUID_DIR_ANY;
     for (int i = 0; i < 2; i++) {
       d.v[i]  = 0.1 * TestRandom(s);
       d.xi[i] = 1e-4 * TestRandom(s);
@@ -242,8 +214,6 @@ int main(int argc, char **argv)
   for (size_t k = 0; k < sizeof variants / sizeof variants[0]; k++) {
     PetscCall(PetscSNPrintf(label, sizeof label, "%s (rel.)", variants[k].name));
     CHECK_LE(label, FluidCheck(&variants[k], &s), 1e-6);
-    PetscCall(PetscSNPrintf(label, sizeof label, "%s: velocity/pressure paths = general", variants[k].name));
-    CHECK_LE(label, FluidSpecialisedCheck(&variants[k], &s), 1e-14);
     PetscCall(PetscSNPrintf(label, sizeof label, "%s: the tangent's unit responses = general", variants[k].name));
     CHECK_LE(label, FluidTangentCheck(&variants[k], &s), 1e-13);
   }

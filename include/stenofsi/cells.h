@@ -8,11 +8,15 @@
 #include <stenofsi/problem.h>
 #include <stenofsi/fe.h>
 
-/* The basis at quadrature point q of cell c's reference coordinates, from its kept geometry
- * (problem.h, cell_geometry). */
+/* Cell c's kept reference geometry at the rule's points (problem.h, cell_geometry), and the
+ * basis at its quadrature point q from it. */
+static inline const FsiPointGeometry *FsiCellGeometry(FsiProblem prob, PetscInt c)
+{
+  return &prob->cell_geometry[(size_t)c * prob->tab.q.n];
+}
 static inline void FsiCellBasisAt(FsiProblem prob, PetscInt c, PetscInt q, FsiPointBasis *pb)
 {
-  FsiBasisFromGeometry(&prob->tab, q, &prob->cell_geometry[(size_t)c * prob->tab.q.n + q], pb);
+  FsiBasisFromGeometry(&prob->tab, q, &FsiCellGeometry(prob, c)[q], pb);
 }
 
 /* The fluid kernel's point values in a fluid cell at basis pb: interpolated unknowns, their

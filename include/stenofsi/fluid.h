@@ -60,18 +60,11 @@ typedef struct {
   PetscReal accel[FSI_DIM]; /* v_t + G c */
 } FsiFluidState;
 
-/* A direction of linearisation: perturbations of v, nabla v, p, xi, nabla xi.  `only`
- * says which of them can be nonzero (a trial basis function perturbs one field), so that
- * the kernel skips the terms that vanish; FSI_FLUID_DIR_ANY for a general direction. */
-typedef enum {
-  FSI_FLUID_DIR_ANY = 0,
-  FSI_FLUID_DIR_V   = 1,
-  FSI_FLUID_DIR_P   = 2,
-  FSI_FLUID_DIR_XI  = 3
-} FsiFluidDirectionKind;
+/* A direction of linearisation: perturbations of v, nabla v, p, xi, nabla xi.  The
+ * Jacobian's unit directions go through FsiFluidTangentAt; this general one is the
+ * reference it is tested against (tests/test_kernels.c). */
 typedef struct {
-  PetscReal             v[FSI_DIM], grad_v[FSI_DIM][FSI_DIM], p, xi[FSI_DIM], grad_xi[FSI_DIM][FSI_DIM];
-  FsiFluidDirectionKind only;
+  PetscReal v[FSI_DIM], grad_v[FSI_DIM][FSI_DIM], p, xi[FSI_DIM], grad_xi[FSI_DIM][FSI_DIM];
 } FsiFluidDirection;
 
 /* Returns PETSC_FALSE if J <= 0 (the mesh is inverted here): the state is inadmissible. */

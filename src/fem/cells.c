@@ -267,8 +267,8 @@ static PetscErrorCode SolidCellResidual(FsiProblem prob, const FsiAssemblyContex
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   if (!ctx->mask.solid) PetscFunctionReturn(0);
-  *ok = FsiSolidCellResidual(&prob->solid[cell->region], &prob->tab, &prob->cell_geometry[(size_t)cell->cell * prob->tab.q.n], cell->X, cell->xi, cell->has_phs ? cell->phs : NULL,
-                             cell->has_acceleration ? (const PetscReal(*)[FSI_DIM])cell->xi_tt : NULL, ctx->time->t, mode, Re);
+  *ok = FsiSolidCellResidual(&prob->solid[cell->region], &prob->tab, FsiCellGeometry(prob, cell->cell), cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? (const PetscReal(*)[FSI_DIM])cell->xi_tt : NULL, ctx->time->t, mode,
+                             Re);
   PetscFunctionReturn(0);
 }
 
@@ -277,7 +277,7 @@ static PetscErrorCode SolidCellJacobian(FsiProblem prob, const FsiAssemblyContex
   PetscFunctionBeginUser;
   *ok = PETSC_TRUE;
   if (!ctx->mask.solid) PetscFunctionReturn(0);
-  *ok = FsiSolidCellTangent(&prob->solid[cell->region], &prob->tab, &prob->cell_geometry[(size_t)cell->cell * prob->tab.q.n], cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? cell->shift * cell->shift : 0, Ke);
+  *ok = FsiSolidCellTangent(&prob->solid[cell->region], &prob->tab, FsiCellGeometry(prob, cell->cell), cell->X, cell->xi, cell->has_phs ? cell->phs : NULL, cell->has_acceleration ? cell->shift * cell->shift : 0, Ke);
   PetscFunctionReturn(0);
 }
 

@@ -147,7 +147,7 @@ static PetscErrorCode FluidCellWeights(FsiProblem prob, PetscInt c, PetscReal w[
   PetscFunctionBeginUser;
   *owned = OwnedFluidCell(prob, c);
   if (!*owned) PetscFunctionReturn(0);
-  for (PetscInt q = 0; q < prob->tab.q.n; q++) w[q] = prob->cell_geometry[(size_t)c * prob->tab.q.n + q].wdet;
+  for (PetscInt q = 0; q < prob->tab.q.n; q++) w[q] = FsiCellGeometry(prob, c)[q].wdet;
   PetscFunctionReturn(0);
 }
 

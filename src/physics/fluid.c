@@ -49,52 +49,11 @@ void FsiFluidResidual(const FsiFluidParams *par, const FsiFluidPoint *pt, const 
   *fq = -st->J * (T2Trace(st->G) + par->pressure_penalty * pt->p);
 }
 
-/* A velocity perturbation: no geometry terms (dJ = 0, dF^{-1} = 0). */
-static void LinearizedVelocity(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal shift, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[FSI_DIM], PetscReal df1[FSI_DIM][FSI_DIM], PetscReal *dfq)
-{
-  PetscReal dG[FSI_DIM][FSI_DIM], dD[FSI_DIM][FSI_DIM], dsigma[FSI_DIM][FSI_DIM], da[FSI_DIM], a1[FSI_DIM], a2[FSI_DIM], dc[FSI_DIM];
-
-  T2Mul(d->grad_v, st->Finv, dG);
-  T2Sym(dG, dD);
-  const PetscReal dmu = st->dmu * 4 * T2Ddot(st->D, dD);
-  for (int i = 0; i < FSI_DIM; i++)
-    for (int j = 0; j < FSI_DIM; j++) dsigma[i][j] = 2 * dmu * st->D[i][j] + 2 * st->mu * dD[i][j];
-  for (int i = 0; i < FSI_DIM; i++) dc[i] = var->convection_lagged ? 0.0 : d->v[i];
-  T2MatVec(dG, st->c, a1);
-  T2MatVec(st->G, dc, a2);
-  for (int i = 0; i < FSI_DIM; i++) {
-    da[i]  = a1[i] + a2[i] + shift * d->v[i];
-    df0[i] = st->J * par->rho * da[i];
-  }
-  T2MulT(dsigma, st->Finv, df1);
-  for (int i = 0; i < FSI_DIM; i++)
-    for (int j = 0; j < FSI_DIM; j++) df1[i][j] *= st->J;
-  *dfq = -st->J * T2Trace(dG);
-}
-
-/* A pressure perturbation: dsigma = -dp I. */
-static void LinearizedPressure(const FsiFluidParams *par, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[FSI_DIM], PetscReal df1[FSI_DIM][FSI_DIM], PetscReal *dfq)
-{
-  for (int i = 0; i < FSI_DIM; i++) df0[i] = 0;
-  /* J (-dp I) F^{-T} */
-  for (int i = 0; i < FSI_DIM; i++)
-    for (int j = 0; j < FSI_DIM; j++) df1[i][j] = -st->J * d->p * st->Finv[j][i];
-  *dfq = -par->pressure_penalty * st->J * d->p;
-}
-
 void FsiFluidLinearized(const FsiFluidParams *par, const FsiFluidVariant *var, PetscReal shift, const FsiFluidPoint *pt, const FsiFluidState *st, const FsiFluidDirection *d, PetscReal df0[FSI_DIM], PetscReal df1[FSI_DIM][FSI_DIM], PetscReal *dfq)
 {
   PetscReal A[FSI_DIM][FSI_DIM], dFinv[FSI_DIM][FSI_DIM], dG[FSI_DIM][FSI_DIM], dD[FSI_DIM][FSI_DIM], dsigma[FSI_DIM][FSI_DIM], dw[FSI_DIM], dc[FSI_DIM], da[FSI_DIM];
   PetscReal dJ;
 
-  if (d->only == FSI_FLUID_DIR_V) {
-    LinearizedVelocity(par, var, shift, st, d, df0, df1, dfq);
-    return;
-  }
-  if (d->only == FSI_FLUID_DIR_P) {
-    LinearizedPressure(par, st, d, df0, df1, dfq);
-    return;
-  }
   /* geometry */
   T2Mul(st->Finv, d->grad_xi, A); /* F^{-1} dH */
   dJ = st->J * T2Trace(A);
