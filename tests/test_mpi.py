@@ -1,6 +1,9 @@
 #!/usr/bin/python3
 """The same run on 1 and 2 MPI ranks (METIS node partition, MPIAIJ, parallel MUMPS) gives
-the same series: Newton iterations equal, probe values and forces to 1e-8 relative.
+the same series: Newton iterations equal, probe values and forces to 1e-8 relative; and the
+same number of Krylov iterations in all (-newton_ksp_monitor's lines): the block solver's
+blocks are solved exactly on either (on 2 ranks its SPD mesh block by PCREDUNDANT), so a
+block solved otherwise on 2 ranks shows as more FGMRES iterations.
 usage: test_mpi.py STENOFSI CASE_DIR WORK_DIR [case.opts] [extra options...]"""
 import csv
 import os
@@ -16,16 +19,17 @@ if not mpiexec:
     print('skip: no mpiexec')
     sys.exit(77)
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
-series = {}
+series, krylov = {}, {}
 for n in (1, 2):
     out = os.path.join(work, 'mpi_%s_%d' % (case.split('.')[0], n))
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [mpiexec, '-n', str(n), exe, os.path.join(case_dir, case), '-output_dir', out, '-output_every', '0', '-quiet'] + extra
+    cmd = [mpiexec, '-n', str(n), exe, os.path.join(case_dir, case), '-output_dir', out, '-output_every', '0', '-quiet', '-newton_ksp_monitor'] + extra
     r = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if r.returncode != 0:
         print('FAIL %d ranks: exit %d: %s' % (n, r.returncode, r.stderr.strip()[-400:]))
         sys.exit(1)
     series[n] = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
+    krylov[n] = r.stdout.count('KSP Residual norm')
     shutil.rmtree(out, ignore_errors=True)
 failures = 0
 worst = 0.0
@@ -38,6 +42,9 @@ for a, b in zip(series[1], series[2]):
             x, y = float(a[k]), float(b[k])
             scale = max(abs(x), 1e-30)
             worst = max(worst, abs(x - y) / scale if abs(x) > 1e-12 else abs(x - y))
+if krylov[1] != krylov[2]:
+    failures += 1
+print('%-4s Krylov iterations (-newton_ksp_monitor lines): %d on 1 rank, %d on 2' % ('ok' if krylov[1] == krylov[2] else 'FAIL', krylov[1], krylov[2]))
 ok = worst <= 1e-8 and len(series[1]) == len(series[2])
 print('%-4s %d steps: largest relative difference between 1 and 2 ranks %.3e <= 1e-8' % ('ok' if ok else 'FAIL', len(series[1]) - 1, worst))
 sys.exit(0 if ok and not failures else 1)

@@ -222,6 +222,26 @@ static PetscErrorCode SetOutOfCore(FsiNewton nt, PC pc)
   PetscFunctionReturn(0);
 }
 
+/* This rank's reason why a block's factorization failed: a redundant block's (more than one
+ * rank, the SPD block) is its inner factorization's, which PETSc 3.18's PCREDUNDANT does not
+ * pass up. */
+static PetscErrorCode BlockFailedReason(PC pc, PCFailedReason *reason)
+{
+  PetscBool redundant;
+
+  PetscFunctionBeginUser;
+  PetscCall(PCGetFailedReasonRank(pc, reason));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCREDUNDANT, &redundant));
+  if (redundant && *reason == PC_NOERROR) {
+    KSP inner;
+    PC  pci;
+    PetscCall(PCRedundantGetKSP(pc, &inner));
+    PetscCall(KSPGetPC(inner, &pci));
+    PetscCall(PCGetFailedReasonRank(pci, reason));
+  }
+  PetscFunctionReturn(0);
+}
+
 /* The block declared SPD (FsiNewtonSetBlocks) must be symmetric: Cholesky reads one
  * triangle, and an unsymmetric block would give a wrong preconditioner that FGMRES could only
  * make up for with many iterations.  Checked once, at the first factorization, to round-off
@@ -269,14 +289,25 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
         PetscCall(MatSetOption(A, MAT_SPD, PETSC_TRUE));
         PetscCall(MatSetOption(A, MAT_SPD_ETERNAL, PETSC_TRUE));
       }
-      /* An SPD block: Cholesky, which needs no pivoting.  On one rank by PETSc's own sparse
-       * Cholesky (METIS nested dissection): its triangular solves take a quarter of MUMPS's on the
+      /* An SPD block: Cholesky, which needs no pivoting, by PETSc's own sparse Cholesky
+       * (METIS nested dissection): its triangular solves take a quarter of MUMPS's on the
        * paper case's mesh block (0.86 against 3.3 ms; docs/performance.md, section 1.1),
        * and the block is solved at every Newton iteration but factored once.  PETSc's own
-       * factorization is sequential: on more ranks, MUMPS's. */
-      PetscCall(PCSetType(pcb, spd ? PCCHOLESKY : PCLU));
-      PetscCall(PCFactorSetMatSolverType(pcb, spd && size == 1 ? MATSOLVERPETSC : MATSOLVERMUMPS));
-      if (spd && size == 1) PetscCall(PCFactorSetMatOrderingType(pcb, FSI_ORDERING_METISND_PETSC));
+       * factorization is sequential, so on more ranks every rank holds the whole block and
+       * its factor (PCREDUNDANT) and solves it alone: a gather and a scatter of the block's
+       * vector a solve instead of MUMPS's parallel triangular solves (two ranks, the paper
+       * case at -mesh_size_factor 0.5: 4.5 against 12.3 ms a solve; docs/performance.md,
+       * section 4, MPI). */
+      PC pcf = pcb;
+      if (spd && size > 1) {
+        KSP inner;
+        PetscCall(PCSetType(pcb, PCREDUNDANT)); /* one copy a rank: -<block prefix>redundant_* for its options */
+        PetscCall(PCRedundantGetKSP(pcb, &inner));
+        PetscCall(KSPGetPC(inner, &pcf));
+      }
+      PetscCall(PCSetType(pcf, spd ? PCCHOLESKY : PCLU));
+      PetscCall(PCFactorSetMatSolverType(pcf, spd ? MATSOLVERPETSC : MATSOLVERMUMPS));
+      if (spd) PetscCall(PCFactorSetMatOrderingType(pcf, FSI_ORDERING_METISND_PETSC));
       PetscCall(KSPSetFromOptions(sub[b]));
     }
     nt->blocks_configured = PETSC_TRUE;
@@ -293,7 +324,7 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
     PetscCall(PCSetReusePreconditioner(pcb, same));
     PetscCall(SetOutOfCore(nt, pcb));
     PetscCall(KSPSetUp(sub[b]));
-    PetscCall(PCGetFailedReasonRank(pcb, reason));
+    PetscCall(BlockFailedReason(pcb, reason));
     PetscCall(WorstReason(nt->comm, reason)); /* every rank stops at the same block: the next one's factorization is collective */
     if (*reason != PC_NOERROR) PetscCall(PetscSNPrintf(nt->failed_block, sizeof nt->failed_block, "the %s block of ", nt->block_name[b]));
     if (b == last && nt->block_spd && *reason == PC_NOERROR) nt->constant_factored = PETSC_TRUE;
