@@ -16,17 +16,21 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
           and the wall in one block (-block_wall joint; the case file separates them)
   fsi1    Turek-Hron FSI1 in time (cases/turek_hron_fsi1_ramp.opts, 30 steps) at about
           32 000 unknowns (-mesh_size_factor 0.85), default (the case's block linear solver) and
-          exact Newton, and the default with the one-LU solve
+          exact Newton, and the default with the one-LU solve; and turtleFSI with its Jacobian
+          reused within the step (--recompute 5; its FSI1 of shared/peers/turtlefsi, 31 965
+          unknowns, the same dt) and with its full Newton (--recompute 1) when it can run:
+          its tree at $TURTLE_SRC (default /tmp/turtleFSI) and Debian's python3-dolfin
+          (shared/peers/turtlefsi/RESULTS.md)
   size    cost against size: the paper case (10 steps) and the steady FSI1 at four mesh
           sizes each, time per step (or per solve) and peak memory, with the exponents of a
           least-squares fit t ~ N^a, m ~ N^b (m: the peak memory above the same case's
           smallest run's, the process's fixed part taken out, and also the plain fit); then
           the two largest steady FSI1 runs again with -newton_out_of_core (MUMPS's factors
           on disk) and with -newton_linear_solver direct (the one-LU solve), for memory
-  mpi     the paper case at -mesh_size_factor 0.5, 10 steps, on 1 and 2 MPI ranks, with the
-          case file's block solver and again with -block_wall joint
+  mpi     the paper case at -mesh_size_factor 0.5, 10 steps (--mpi-steps), on 1 and 2 MPI
+          ranks, with the case file's block solver and again with -block_wall joint
 
-usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--repeat N] [--out DIR] [--freefem DIR]"""
+usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--mpi-steps 10] [--repeat N] [--out DIR] [--freefem DIR] [--turtle DIR]"""
 import argparse
 import math
 import os
@@ -43,9 +47,11 @@ import stenofsi_runs as sr  # noqa: E402
 p = argparse.ArgumentParser()
 p.add_argument('--only', default='paper,fsi1,size,mpi')
 p.add_argument('--steps', type=int, default=50)
+p.add_argument('--mpi-steps', type=int, default=10, help='mpi: time steps of each run (what is done once, the analysis and the constant mesh block\'s factorization, weighs less in longer runs)')
 p.add_argument('--out', default=None, help='keep the runs here (default: a temporary directory)')
 p.add_argument('--repeat', type=int, default=1, help='paper and fsi1: run the section\'s rows this many times, round-robin, and report each row\'s median run (this VM\'s speed drifts by 25 %% within minutes: interleaving makes the drift fall on every row alike)')
 p.add_argument('--freefem', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'freefem'))
+p.add_argument('--turtle', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'turtlefsi'), help='the turtleFSI harness (run_turtle.sh); turtleFSI itself at $TURTLE_SRC')
 a = p.parse_args()
 sections = a.only.split(',')
 work = a.out or tempfile.mkdtemp(prefix='stenofsi_bench_')
@@ -106,6 +112,48 @@ def freefem(name, hmesh, steps):
     r = {'name': name, 'unknowns': sum(int(x) for x in d.groups()), 'steps': int(t.group(1)), 'per_step': float(t.group(2)), 'assembly': None, 'factorization': None, 'solve': None,
          'newton': None, 'factorizations': None, 'rss': rss, 'process': wall}
     print('%s: %.4f s/step' % (name, r['per_step']), file=sys.stderr, flush=True)
+    return r
+
+
+def turtle(name, steps, recompute):
+    """turtleFSI's FSI1 from rest (shared/peers/turtlefsi), None where it cannot run.  Its
+    time per step is the mean Newton wall time of its steps after the first (which compiles
+    the forms): its set-up is left out, where stenofsi's per step includes its own."""
+    script = os.path.join(a.turtle, 'run_turtle.sh')
+    src = os.environ.get('TURTLE_SRC', '/tmp/turtleFSI')
+    if not (os.path.exists(script) and os.path.isdir(os.path.join(src, 'turtleFSI'))):
+        return None
+    if subprocess.run(['/usr/bin/python3', '-c', 'import dolfin'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode != 0:
+        return None
+    out = os.path.join(work, slug(name))
+    shutil.rmtree(out, ignore_errors=True)
+    env = dict(os.environ, TURTLE_SRC=src)
+    t0 = time.time()
+    with tempfile.TemporaryFile() as log:
+        proc = subprocess.Popen(['bash', script, '--problem', 'fsi1', '--save-step', '100000', '--checkpoint-step', '100000', '-dt', '0.01', '-T', '%g' % (steps * 0.01),
+                                 '--recompute', str(recompute), '--folder', out, '--sub-folder', 'r1'], stdout=log, stderr=subprocess.STDOUT, env=env)
+        _, status, usage = os.wait4(proc.pid, 0)
+    wall, rc = time.time() - t0, os.waitstatus_to_exitcode(status)
+    rows, info = [], {}
+    try:
+        import csv
+        import json
+        with open(os.path.join(out, 'r1', 'probe_steps.csv')) as f:
+            rows = [{k: float(v) for k, v in r.items() if v not in ('', 'None')} for r in csv.DictReader(f)]
+        with open(os.path.join(out, 'r1', 'probe_summary.json')) as f:
+            info = json.load(f)
+    except (OSError, ValueError):
+        pass
+    w = rows[1:]
+    if rc != 0 or not w:
+        print('%s: failed (exit %d)' % (name, rc), file=sys.stderr)
+        return None
+    n = len(w)
+    tot = lambda k: sum(r[k] for r in w)
+    r = {'name': name, 'unknowns': info.get('dofs_total', 0), 'steps': n, 'per_step': tot('newton_wall') / n, 'assembly': (tot('jac_asm') + tot('res_asm')) / n,
+         'factorization': tot('fact_solve') / n, 'solve': tot('reuse_solve') / n, 'newton': tot('n_iter') / n, 'factorizations': tot('n_fact_solve') / n,
+         'rss': usage.ru_maxrss / 1024.0, 'process': wall}
+    print('%s: %.4f s/step, %d unknowns' % (name, r['per_step'], r['unknowns']), file=sys.stderr, flush=True)
     return r
 
 
@@ -180,10 +228,16 @@ if 'paper' in sections:
 if 'fsi1' in sections:
     rows = rounds([lambda: stenofsi('FSI1 in time, default Newton', 'turek_hron_fsi1_ramp.opts', ['-t_final', '0.3', '-mesh_size_factor', '0.85']),
                    lambda: stenofsi('FSI1 in time, exact Newton', 'turek_hron_fsi1_ramp.opts', ['-t_final', '0.3', '-mesh_size_factor', '0.85'] + EXACT),
-                   lambda: stenofsi('FSI1 in time, default Newton, -newton_linear_solver direct', 'turek_hron_fsi1_ramp.opts', ['-t_final', '0.3', '-mesh_size_factor', '0.85', '-newton_linear_solver', 'direct'])])
+                   lambda: stenofsi('FSI1 in time, default Newton, -newton_linear_solver direct', 'turek_hron_fsi1_ramp.opts', ['-t_final', '0.3', '-mesh_size_factor', '0.85', '-newton_linear_solver', 'direct']),
+                   lambda: turtle('turtleFSI, Jacobian reused within the step (--recompute 5)', 31, 5),
+                   lambda: turtle('turtleFSI, full Newton (--recompute 1, its default)', 31, 1)])
     print('## Turek-Hron FSI1 in time (inflow ramped), 30 steps of 0.01 s\n')
-    table(rows)
+    table(rows, [('/ turtleFSI', rows[3])])
     spreads(rows)
+    if rows[3] is None:
+        print('(turtleFSI did not run: it needs its tree at $TURTLE_SRC, default /tmp/turtleFSI, and Debian\'s python3-dolfin; shared/peers/turtlefsi/RESULTS.md)\n')
+    else:
+        print('turtleFSI: its own mesh and theta = 0.51 time stepping; the mean of its steps 2 to 31 (the first compiles its forms), set-up left out; its factorization column is an LU with its solve, its solve column the solves with a reused LU\n')
 if 'size' in sections:
     for label, case, opts, factors in (('paper case, 10 steps', 'paper.opts', ['-t_final', '0.1'], (2, 1, 0.5, 0.35)),
                                        ('steady FSI1, one solve', 'turek_hron_fsi1.opts', [], (1, 0.5, 0.25, 0.125))):
@@ -204,14 +258,14 @@ if 'size' in sections:
     print('## Memory: the steady FSI1, out of core and with the one-LU solve\n')
     table([r for r in rows if r])
 if 'mpi' in sections:
-    print('## MPI: the paper case at -mesh_size_factor 0.5, 10 steps\n')
+    print('## MPI: the paper case at -mesh_size_factor 0.5, %d steps\n' % a.mpi_steps)
     for label, opts in (('', []), (', -block_wall joint', ['-block_wall', 'joint'])):
-        rows = [stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '0.1', '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)]
+        rows = [stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)]
         table(rows)
         if all(rows):
             s1, s2 = rows[0]['summary'], rows[1]['summary']
-            print('speed-up %.2f (factorization %.2f, assembly %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
-                rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'],
+            print('speed-up %.2f (factorization %.2f, assembly %.2f, solve %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
+                rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'], rows[0]['solve'] / rows[1]['solve'],
                 s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
 if not a.out:
     shutil.rmtree(work, ignore_errors=True)
