@@ -49,7 +49,7 @@ p.add_argument('--only', default='paper,fsi1,size,mpi')
 p.add_argument('--steps', type=int, default=50)
 p.add_argument('--mpi-steps', type=int, default=10, help='mpi: time steps of each run (what is done once, the analysis and the constant mesh block\'s factorization, weighs less in longer runs)')
 p.add_argument('--out', default=None, help='keep the runs here (default: a temporary directory)')
-p.add_argument('--repeat', type=int, default=1, help='paper and fsi1: run the section\'s rows this many times, round-robin, and report each row\'s median run (this VM\'s speed drifts by 25 %% within minutes: interleaving makes the drift fall on every row alike)')
+p.add_argument('--repeat', type=int, default=1, help='paper, fsi1 and mpi: run the section\'s rows this many times, round-robin, and report each row\'s median run (this VM\'s speed drifts by 25 %% within minutes: interleaving makes the drift fall on every row alike)')
 p.add_argument('--freefem', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'freefem'))
 p.add_argument('--turtle', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'turtlefsi'), help='the turtleFSI harness (run_turtle.sh); turtleFSI itself at $TURTLE_SRC')
 a = p.parse_args()
@@ -260,8 +260,9 @@ if 'size' in sections:
 if 'mpi' in sections:
     print('## MPI: the paper case at -mesh_size_factor 0.5, %d steps\n' % a.mpi_steps)
     for label, opts in (('', []), (', -block_wall joint', ['-block_wall', 'joint'])):
-        rows = [stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)]
+        rows = rounds([lambda n=n: stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)])
         table(rows)
+        spreads(rows)
         if all(rows):
             s1, s2 = rows[0]['summary'], rows[1]['summary']
             print('speed-up %.2f (factorization %.2f, assembly %.2f, solve %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
