@@ -1,12 +1,15 @@
 #!/usr/bin/python3
 """The same run on 1 and 2 MPI ranks (METIS node partition, MPIAIJ, parallel MUMPS) gives
-the same series: Newton iterations equal, probe values and forces to 1e-8 relative; and the
-same number of Krylov iterations in all (-newton_ksp_monitor's lines): the block solver's
-blocks are solved exactly on either (on 2 ranks its SPD mesh block by PCREDUNDANT), so a
-block solved otherwise on 2 ranks shows as more FGMRES iterations.
+the same series: Newton iterations equal, probe values and forces to 1e-8 relative.  With
+the block solver also the same number of FGMRES iterations in all (-newton_ksp_monitor's
+lines numbered 1 and up; at least one): its blocks are solved exactly on either (on 2 ranks
+its SPD mesh block by PCREDUNDANT), so a block solved otherwise on 2 ranks shows as more
+iterations; and on 2 ranks the mesh block's own factorization options, which its redundant
+solve would not read, are a one-line error before anything is written.
 usage: test_mpi.py STENOFSI CASE_DIR WORK_DIR [case.opts] [extra options...]"""
 import csv
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -29,7 +32,7 @@ for n in (1, 2):
         print('FAIL %d ranks: exit %d: %s' % (n, r.returncode, r.stderr.strip()[-400:]))
         sys.exit(1)
     series[n] = list(csv.DictReader(open(os.path.join(out, 'series.csv'))))
-    krylov[n] = r.stdout.count('KSP Residual norm')
+    krylov[n] = len(re.findall(r'^\s*[1-9][0-9]* KSP Residual norm', r.stdout, re.M))
     shutil.rmtree(out, ignore_errors=True)
 failures = 0
 worst = 0.0
@@ -42,9 +45,18 @@ for a, b in zip(series[1], series[2]):
             x, y = float(a[k]), float(b[k])
             scale = max(abs(x), 1e-30)
             worst = max(worst, abs(x - y) / scale if abs(x) > 1e-12 else abs(x - y))
-if krylov[1] != krylov[2]:
-    failures += 1
-print('%-4s Krylov iterations (-newton_ksp_monitor lines): %d on 1 rank, %d on 2' % ('ok' if krylov[1] == krylov[2] else 'FAIL', krylov[1], krylov[2]))
+block = any(l.split('#')[0].split()[:2] == ['-newton_linear_solver', 'block'] for l in open(os.path.join(case_dir, case)))
+if block:
+    good = krylov[1] == krylov[2] and krylov[1] > 0
+    failures += 0 if good else 1
+    print('%-4s FGMRES iterations: %d on 1 rank, %d on 2' % ('ok' if good else 'FAIL', krylov[1], krylov[2]))
+    out = os.path.join(work, 'mpi_%s_bad_option' % case.split('.')[0])
+    shutil.rmtree(out, ignore_errors=True)
+    r = subprocess.run([mpiexec, '-n', '2', exe, os.path.join(case_dir, case), '-output_dir', out, '-quiet', '-newton_fieldsplit_mesh_pc_factor_mat_ordering_type', 'nd'] + extra, capture_output=True, text=True, env=env)
+    lines = [l for l in r.stderr.splitlines() if l.startswith('stenofsi: error:')]
+    good = r.returncode != 0 and len(lines) == 1 and 'redundant_pc_factor_mat_ordering_type' in lines[0] and not os.path.exists(out)
+    failures += 0 if good else 1
+    print('%-4s 2 ranks, -newton_fieldsplit_mesh_pc_factor_mat_ordering_type: exit %d, nothing written, one error line: %s' % ('ok' if good else 'FAIL', r.returncode, lines[0] if lines else r.stderr.strip()[-200:]))
 ok = worst <= 1e-8 and len(series[1]) == len(series[2])
 print('%-4s %d steps: largest relative difference between 1 and 2 ranks %.3e <= 1e-8' % ('ok' if ok else 'FAIL', len(series[1]) - 1, worst))
 sys.exit(0 if ok and not failures else 1)

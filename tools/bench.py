@@ -128,8 +128,9 @@ def turtle(name, steps, recompute):
     out = os.path.join(work, slug(name))
     shutil.rmtree(out, ignore_errors=True)
     env = dict(os.environ, TURTLE_SRC=src)
+    os.makedirs(out)
     t0 = time.time()
-    with tempfile.TemporaryFile() as log:
+    with open(os.path.join(out, 'log.txt'), 'wb') as log:  # kept, for a failure's cause
         proc = subprocess.Popen(['bash', script, '--problem', 'fsi1', '--save-step', '100000', '--checkpoint-step', '100000', '-dt', '0.01', '-T', '%g' % (steps * 0.01),
                                  '--recompute', str(recompute), '--folder', out, '--sub-folder', 'r1'], stdout=log, stderr=subprocess.STDOUT, env=env)
         _, status, usage = os.wait4(proc.pid, 0)
@@ -146,7 +147,7 @@ def turtle(name, steps, recompute):
         pass
     w = rows[1:]
     if rc != 0 or not w:
-        print('%s: failed (exit %d)' % (name, rc), file=sys.stderr)
+        print('%s: failed (exit %d; its log: %s)' % (name, rc, os.path.join(out, 'log.txt')), file=sys.stderr)
         return None
     n = len(w)
     tot = lambda k: sum(r[k] for r in w)

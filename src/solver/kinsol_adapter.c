@@ -16,7 +16,8 @@
  *   block:  the same Jacobian (kept or refreshed alike), solved by FGMRES preconditioned by
  *           one block Gauss-Seidel sweep over the two or three blocks the caller gave
  *           (FsiNewtonSetBlocks: the flow and the wall, or the flow, then the wall; then the
- *           mesh's interior), each block factored by MUMPS (the last, when SPD, by Cholesky).
+ *           mesh's interior), each block factored by MUMPS (the last, when SPD, by PETSc's
+ *           Cholesky, on more than one rank on every rank whole: PCREDUNDANT).
  *           The last block is factored again only when its entries changed, and not even
  *           extracted again when the caller declares it constant (spd_last: the linear
  *           extension's); a lagged block (FsiNewtonSetBlockLag: the wall apart) keeps its
@@ -242,6 +243,37 @@ static PetscErrorCode BlockFailedReason(PC pc, PCFailedReason *reason)
   PetscFunctionReturn(0);
 }
 
+/* On more than one rank the SPD block is solved whole on every rank (PCREDUNDANT, FactorBlocks)
+ * by its inner PC, whose options are -<name>_fieldsplit_<block>_redundant_*: the block's own
+ * factorization options, which on one rank reach its Cholesky, would be read by nothing, unless
+ * -<name>_fieldsplit_<block>_pc_type chooses another preconditioner.  Checked with the
+ * options, before the run writes anything. */
+static PetscErrorCode CheckRedundantOptions(FsiNewton nt)
+{
+  PetscMPIInt size;
+  PetscBool   pc_type;
+  PetscInt    N;
+  char        prefix[96], family[2][128], bad[256] = "", **names, **values;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(nt->comm, &size));
+  if (!nt->block_spd || size == 1) PetscFunctionReturn(0);
+  PetscCall(PetscSNPrintf(prefix, sizeof prefix, "%s_fieldsplit_%s_", nt->name, nt->block_name[nt->nblocks - 1]));
+  PetscCall(PetscOptionsHasName(NULL, prefix, "-pc_type", &pc_type));
+  if (pc_type) PetscFunctionReturn(0);
+  PetscCall(PetscSNPrintf(family[0], sizeof family[0], "%spc_factor_", prefix));
+  PetscCall(PetscSNPrintf(family[1], sizeof family[1], "%smat_mumps_", prefix));
+  PetscCall(PetscOptionsLeftGet(NULL, &N, &names, &values));
+  for (PetscInt i = 0; i < N && !bad[0]; i++)
+    for (PetscInt k = 0; k < 2; k++)
+      if (!strncmp(names[i], family[k], strlen(family[k]))) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
+  PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
+  PetscCheck(!bad[0], nt->comm, PETSC_ERR_USER_INPUT,
+             "-%s does not reach the %s block's factorization on more than one rank, where every rank solves the block alone (PCREDUNDANT, PETSc's Cholesky): give it as -%sredundant_%s, or choose MUMPS's parallel Cholesky with -%spc_type cholesky",
+             bad, nt->block_name[nt->nblocks - 1], prefix, bad + strlen(prefix), prefix);
+  PetscFunctionReturn(0);
+}
+
 /* The block declared SPD (FsiNewtonSetBlocks) must be symmetric: Cholesky reads one
  * triangle, and an unsymmetric block would give a wrong preconditioner that FGMRES could only
  * make up for with many iterations.  Checked once, at the first factorization, to round-off
@@ -282,7 +314,7 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
       PetscCall(KSPSetType(sub[b], KSPPREONLY));
       PetscCall(KSPGetPC(sub[b], &pcb));
       if (spd) { /* checked once, and kept through the block's re-extractions (ETERNAL):
-                  * MAT_SPD lets MUMPS (more than one rank) take SYM = 1 */
+                  * MAT_SPD lets MUMPS take SYM = 1 if the options choose it */
         Mat A;
         PetscCall(CheckSymmetric(nt, sub[b]));
         PetscCall(KSPGetOperators(sub[b], &A, NULL));
@@ -407,14 +439,17 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
         if (!strncmp(names[i], whole[k], strlen(whole[k]))) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
     PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
     if (bad[0]) { /* the blocks' own spellings of it: -<name>_fieldsplit_<block>_<rest> */
-      char alternatives[512] = "";
-      for (PetscInt b = 0; b < nt->nblocks; b++) {
+      char            alternatives[512] = "";
+      const PetscBool mumps             = (PetscBool)!strncmp(bad, whole[0], strlen(whole[0]));
+      const PetscInt  nb                = nt->nblocks - (mumps && nt->block_spd ? 1 : 0); /* an SPD block is PETSc's Cholesky, not MUMPS's */
+      for (PetscInt b = 0; b < nb; b++) {
         const size_t len = strlen(alternatives);
-        PetscCall(PetscSNPrintf(alternatives + len, sizeof alternatives - len, "%s-%s_fieldsplit_%s_%s", b == 0 ? "" : (b + 1 < nt->nblocks ? ", " : " or "), nt->name, nt->block_name[b], bad + strlen(nt->name) + 1));
+        PetscCall(PetscSNPrintf(alternatives + len, sizeof alternatives - len, "%s-%s_fieldsplit_%s_%s", b == 0 ? "" : (b + 1 < nb ? ", " : " or "), nt->name, nt->block_name[b], bad + strlen(nt->name) + 1));
       }
       SETERRQ(nt->comm, PETSC_ERR_USER_INPUT, "-%s does not reach -%s_linear_solver block's factorizations: give it to a block (%s), or choose -%s_linear_solver direct", bad, nt->name, alternatives, nt->name);
     }
   }
+  PetscCall(CheckRedundantOptions(nt));
   PetscCall(KSPSetType(nt->ksp, KSPFGMRES));
   PetscCall(KSPSetTolerances(nt->ksp, nt->block_rtol, 0.0, PETSC_DEFAULT, 50));
   PetscCall(KSPGetPC(nt->ksp, &pc));
