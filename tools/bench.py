@@ -19,7 +19,7 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
           exact Newton, and the default with the one-LU solve; and turtleFSI with its Jacobian
           reused within the step (--recompute 5; its FSI1 of shared/peers/turtlefsi, 31 965
           unknowns, the same dt) and with its full Newton (--recompute 1) when it can run:
-          its tree at $TURTLE_SRC (default /tmp/turtleFSI) and Debian's python3-dolfin
+          its tree at --turtle-src or $TURTLE_SRC, and Debian's python3-dolfin
           (shared/peers/turtlefsi/RESULTS.md)
   size    cost against size: the paper case (10 steps) and the steady FSI1 at four mesh
           sizes each, time per step (or per solve) and peak memory, with the exponents of a
@@ -30,8 +30,10 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
   mpi     the paper case at -mesh_size_factor 0.5, 10 steps (--mpi-steps), on 1 and 2 MPI
           ranks, with the case file's block solver and again with -block_wall joint
 
-usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--mpi-steps 10] [--repeat N] [--out DIR] [--freefem DIR] [--turtle DIR]"""
+usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--mpi-steps 10] [--repeat N] [--out DIR] [--freefem DIR] [--turtle DIR] [--turtle-src DIR]"""
 import argparse
+import csv
+import json
 import math
 import os
 import re
@@ -51,12 +53,14 @@ p.add_argument('--mpi-steps', type=int, default=10, help='mpi: time steps of eac
 p.add_argument('--out', default=None, help='keep the runs here (default: a temporary directory)')
 p.add_argument('--repeat', type=int, default=1, help='paper, fsi1 and mpi: run the section\'s rows this many times, round-robin, and report each row\'s median run (this VM\'s speed drifts by 25 %% within minutes: interleaving makes the drift fall on every row alike)')
 p.add_argument('--freefem', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'freefem'))
-p.add_argument('--turtle', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'turtlefsi'), help='the turtleFSI harness (run_turtle.sh); turtleFSI itself at $TURTLE_SRC')
+p.add_argument('--turtle', default=os.path.join(os.path.dirname(sr.ROOT), 'shared', 'peers', 'turtlefsi'), help='the turtleFSI harness (run_turtle.sh)')
+p.add_argument('--turtle-src', default=os.environ.get('TURTLE_SRC'), help='turtleFSI\'s source tree (default $TURTLE_SRC; neither: turtleFSI is not run)')
 a = p.parse_args()
 sections = a.only.split(',')
 work = a.out or tempfile.mkdtemp(prefix='stenofsi_bench_')
 CASES = os.path.join(sr.ROOT, 'cases')
 EXACT = ['-newton_max_setup_calls', '1', '-newton_linear_solver', 'direct']
+HARNESS_PYTHON = '/usr/bin/python3'  # the interpreter run_turtle.sh runs turtleFSI with: Debian's, which sees python3-dolfin
 
 
 def slug(name):
@@ -64,15 +68,16 @@ def slug(name):
     return re.sub(r'[^A-Za-z0-9.]+', '_', name).strip('_')
 
 
-def run_measured(cmd):
-    """Run cmd; returns (returncode, wall s, peak RSS of the process tree in MB, stderr)."""
+def run_measured(cmd, log=None, env=None):
+    """Run cmd; returns (returncode, wall s, peak RSS of the process tree in MB, stderr).
+    log: a file to keep its stdout and stderr in instead (the stderr returned is then '')."""
     t0 = time.time()
-    with tempfile.TemporaryFile() as err:
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+    with (open(log, 'w+b') if log else tempfile.TemporaryFile()) as err:
+        proc = subprocess.Popen(cmd, stdout=err if log else subprocess.DEVNULL, stderr=subprocess.STDOUT if log else err, env=env)
         _, status, usage = os.wait4(proc.pid, 0)
         wall = time.time() - t0
         err.seek(0)
-        text = err.read().decode(errors='replace')
+        text = '' if log else err.read().decode(errors='replace')
     rc = os.waitstatus_to_exitcode(status)
     return rc, wall, usage.ru_maxrss / 1024.0, text
 
@@ -120,25 +125,18 @@ def turtle(name, steps, recompute):
     time per step is the mean Newton wall time of its steps after the first (which compiles
     the forms): its set-up is left out, where stenofsi's per step includes its own."""
     script = os.path.join(a.turtle, 'run_turtle.sh')
-    src = os.environ.get('TURTLE_SRC', '/tmp/turtleFSI')
-    if not (os.path.exists(script) and os.path.isdir(os.path.join(src, 'turtleFSI'))):
+    if not (a.turtle_src and os.path.exists(script) and os.path.isdir(os.path.join(a.turtle_src, 'turtleFSI'))):
         return None
-    if subprocess.run(['/usr/bin/python3', '-c', 'import dolfin'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode != 0:
+    if subprocess.run([HARNESS_PYTHON, '-c', 'import dolfin'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode != 0:
         return None
     out = os.path.join(work, slug(name))
     shutil.rmtree(out, ignore_errors=True)
-    env = dict(os.environ, TURTLE_SRC=src)
     os.makedirs(out)
-    t0 = time.time()
-    with open(os.path.join(out, 'log.txt'), 'wb') as log:  # kept, for a failure's cause
-        proc = subprocess.Popen(['bash', script, '--problem', 'fsi1', '--save-step', '100000', '--checkpoint-step', '100000', '-dt', '0.01', '-T', '%g' % (steps * 0.01),
-                                 '--recompute', str(recompute), '--folder', out, '--sub-folder', 'r1'], stdout=log, stderr=subprocess.STDOUT, env=env)
-        _, status, usage = os.wait4(proc.pid, 0)
-    wall, rc = time.time() - t0, os.waitstatus_to_exitcode(status)
+    log = os.path.join(out, 'log.txt')  # kept, for a failure's cause
+    rc, wall, rss, _ = run_measured(['bash', script, '--problem', 'fsi1', '--save-step', '100000', '--checkpoint-step', '100000', '-dt', '0.01', '-T', '%g' % (steps * 0.01),
+                                     '--recompute', str(recompute), '--folder', out, '--sub-folder', 'r1'], log=log, env=dict(os.environ, TURTLE_SRC=a.turtle_src))
     rows, info = [], {}
     try:
-        import csv
-        import json
         with open(os.path.join(out, 'r1', 'probe_steps.csv')) as f:
             rows = [{k: float(v) for k, v in r.items() if v not in ('', 'None')} for r in csv.DictReader(f)]
         with open(os.path.join(out, 'r1', 'probe_summary.json')) as f:
@@ -147,13 +145,13 @@ def turtle(name, steps, recompute):
         pass
     w = rows[1:]
     if rc != 0 or not w:
-        print('%s: failed (exit %d; its log: %s)' % (name, rc, os.path.join(out, 'log.txt')), file=sys.stderr)
+        print('%s: failed (exit %d; its log: %s)' % (name, rc, log), file=sys.stderr)
         return None
     n = len(w)
     tot = lambda k: sum(r[k] for r in w)
     r = {'name': name, 'unknowns': info.get('dofs_total', 0), 'steps': n, 'per_step': tot('newton_wall') / n, 'assembly': (tot('jac_asm') + tot('res_asm')) / n,
          'factorization': tot('fact_solve') / n, 'solve': tot('reuse_solve') / n, 'newton': tot('n_iter') / n, 'factorizations': tot('n_fact_solve') / n,
-         'rss': usage.ru_maxrss / 1024.0, 'process': wall}
+         'rss': rss, 'process': wall}
     print('%s: %.4f s/step, %d unknowns' % (name, r['per_step'], r['unknowns']), file=sys.stderr, flush=True)
     return r
 
@@ -236,7 +234,7 @@ if 'fsi1' in sections:
     table(rows, [('/ turtleFSI', rows[3])])
     spreads(rows)
     if rows[3] is None:
-        print('(turtleFSI did not run: it needs its tree at $TURTLE_SRC, default /tmp/turtleFSI, and Debian\'s python3-dolfin; shared/peers/turtlefsi/RESULTS.md)\n')
+        print('(turtleFSI did not run: it needs its tree at --turtle-src or $TURTLE_SRC, and Debian\'s python3-dolfin; shared/peers/turtlefsi/RESULTS.md)\n')
     else:
         print('turtleFSI: its own mesh and theta = 0.51 time stepping; the mean of its steps 2 to 31 (the first compiles its forms), set-up left out; its factorization column is an LU with its solve, its solve column the solves with a reused LU\n')
 if 'size' in sections:

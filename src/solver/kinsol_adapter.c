@@ -243,6 +243,27 @@ static PetscErrorCode BlockFailedReason(PC pc, PCFailedReason *reason)
   PetscFunctionReturn(0);
 }
 
+/* The first option not read so far whose name (without the dash) begins with one of the
+ * families' prefixes, in bad (empty: none), and which family it is in (*family). */
+static PetscErrorCode FirstUnreadOption(PetscInt nfamilies, const char *const families[], char *bad, size_t len, PetscInt *family)
+{
+  PetscInt N;
+  char   **names, **values;
+
+  PetscFunctionBeginUser;
+  bad[0]  = 0;
+  *family = -1;
+  PetscCall(PetscOptionsLeftGet(NULL, &N, &names, &values));
+  for (PetscInt i = 0; i < N && !bad[0]; i++)
+    for (PetscInt k = 0; k < nfamilies && !bad[0]; k++)
+      if (!strncmp(names[i], families[k], strlen(families[k]))) {
+        PetscCall(PetscStrncpy(bad, names[i], len));
+        *family = k;
+      }
+  PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
+  PetscFunctionReturn(0);
+}
+
 /* On more than one rank the SPD block is solved whole on every rank (PCREDUNDANT, FactorBlocks)
  * by its inner PC, whose options are -<name>_fieldsplit_<block>_redundant_*: the block's own
  * factorization options, which on one rank reach its Cholesky, would be read by nothing, unless
@@ -252,8 +273,8 @@ static PetscErrorCode CheckRedundantOptions(FsiNewton nt)
 {
   PetscMPIInt size;
   PetscBool   pc_type;
-  PetscInt    N;
-  char        prefix[96], family[2][128], bad[256] = "", **names, **values;
+  PetscInt    family;
+  char        prefix[96], families[2][128], bad[256];
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(nt->comm, &size));
@@ -261,13 +282,9 @@ static PetscErrorCode CheckRedundantOptions(FsiNewton nt)
   PetscCall(PetscSNPrintf(prefix, sizeof prefix, "%s_fieldsplit_%s_", nt->name, nt->block_name[nt->nblocks - 1]));
   PetscCall(PetscOptionsHasName(NULL, prefix, "-pc_type", &pc_type));
   if (pc_type) PetscFunctionReturn(0);
-  PetscCall(PetscSNPrintf(family[0], sizeof family[0], "%spc_factor_", prefix));
-  PetscCall(PetscSNPrintf(family[1], sizeof family[1], "%smat_mumps_", prefix));
-  PetscCall(PetscOptionsLeftGet(NULL, &N, &names, &values));
-  for (PetscInt i = 0; i < N && !bad[0]; i++)
-    for (PetscInt k = 0; k < 2; k++)
-      if (!strncmp(names[i], family[k], strlen(family[k]))) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
-  PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
+  PetscCall(PetscSNPrintf(families[0], sizeof families[0], "%spc_factor_", prefix));
+  PetscCall(PetscSNPrintf(families[1], sizeof families[1], "%smat_mumps_", prefix));
+  PetscCall(FirstUnreadOption(2, (const char *const[]){families[0], families[1]}, bad, sizeof bad, &family));
   PetscCheck(!bad[0], nt->comm, PETSC_ERR_USER_INPUT,
              "-%s does not reach the %s block's factorization on more than one rank, where every rank solves the block alone (PCREDUNDANT, PETSc's Cholesky): give it as -%sredundant_%s, or choose MUMPS's parallel Cholesky with -%spc_type cholesky",
              bad, nt->block_name[nt->nblocks - 1], prefix, bad + strlen(prefix), prefix);
@@ -429,19 +446,14 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
   PetscFunctionBeginUser;
   PetscCheck(nt->nblocks >= 2, nt->comm, PETSC_ERR_USER_INPUT, "-%s_linear_solver block needs blocks of unknowns: the monolithic scheme on a moving mesh gives them", nt->name);
   { /* the whole Jacobian is not factored: its factorization's options would be read by nothing */
-    PetscInt N;
-    char   **names, **values, whole[2][64], bad[256] = "";
+    PetscInt family;
+    char     whole[2][64], bad[256];
     PetscCall(PetscSNPrintf(whole[0], sizeof whole[0], "%s_mat_mumps_", nt->name));
     PetscCall(PetscSNPrintf(whole[1], sizeof whole[1], "%s_pc_factor_", nt->name));
-    PetscCall(PetscOptionsLeftGet(NULL, &N, &names, &values));
-    for (PetscInt i = 0; i < N && !bad[0]; i++)
-      for (PetscInt k = 0; k < 2; k++)
-        if (!strncmp(names[i], whole[k], strlen(whole[k]))) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
-    PetscCall(PetscOptionsLeftRestore(NULL, &N, &names, &values));
+    PetscCall(FirstUnreadOption(2, (const char *const[]){whole[0], whole[1]}, bad, sizeof bad, &family));
     if (bad[0]) { /* the blocks' own spellings of it: -<name>_fieldsplit_<block>_<rest> */
-      char            alternatives[512] = "";
-      const PetscBool mumps             = (PetscBool)!strncmp(bad, whole[0], strlen(whole[0]));
-      const PetscInt  nb                = nt->nblocks - (mumps && nt->block_spd ? 1 : 0); /* an SPD block is PETSc's Cholesky, not MUMPS's */
+      char           alternatives[512] = "";
+      const PetscInt nb                = nt->nblocks - (family == 0 && nt->block_spd ? 1 : 0); /* an SPD block is PETSc's Cholesky, not MUMPS's */
       for (PetscInt b = 0; b < nb; b++) {
         const size_t len = strlen(alternatives);
         PetscCall(PetscSNPrintf(alternatives + len, sizeof alternatives - len, "%s-%s_fieldsplit_%s_%s", b == 0 ? "" : (b + 1 < nb ? ", " : " or "), nt->name, nt->block_name[b], bad + strlen(nt->name) + 1));
