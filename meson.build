@@ -80,4 +80,7 @@ stenofsi_dep = declare_dependency(link_with : libstenofsi, include_directories :
 
 stenofsi_exe = executable('stenofsi', 'src/main.c', dependencies : stenofsi_dep, install : true)
 
+# MUMPS's factorization and solves of one matrix, timed alone (tools/bench.py's MPI section)
+mumps_alone_exe = executable('mumps_alone', 'tools/mumps_alone.c', dependencies : [petsc, mpi])
+
 subdir('tests')

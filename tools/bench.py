@@ -28,7 +28,12 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
           the two largest steady FSI1 runs again with -newton_out_of_core (MUMPS's factors
           on disk) and with -newton_linear_solver direct (the one-LU solve), for memory
   mpi     the paper case at -mesh_size_factor 0.5, 10 steps (--mpi-steps), on 1 and 2 MPI
-          ranks, with the case file's block solver and again with -block_wall joint
+          ranks, with the case file's block solver and again with -block_wall joint; then
+          for each, MUMPS alone (build/mumps_alone) on its first block (the flow; joint, the
+          flow with the wall) on 1 and 2 ranks, and the ceiling MUMPS's speed-ups put on the
+          step's: the one-rank run's MUMPS analyses,
+          factorizations and block solves (its -log_view) sped up as MUMPS alone is,
+          everything else twice as fast
 
 usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--mpi-steps 10] [--repeat N] [--out DIR] [--freefem DIR] [--turtle DIR] [--turtle-src DIR]"""
 import argparse
@@ -207,6 +212,78 @@ def fit(xs, ys):
     return sum((u - mx) * (v - my) for u, v in zip(lx, ly)) / sum((u - mx) ** 2 for u in lx)
 
 
+MUMPS_ALONE = os.path.join(os.path.dirname(sr.EXE), 'mumps_alone')
+
+
+def mumps_alone(matrix, ranks):
+    """build/mumps_alone on matrix: {'unknowns', 'analysis', 'factorization', 'solve'} (s; the
+    analysis is the first factorization's time less a later one's) or None."""
+    cmd = [MUMPS_ALONE, '-f', matrix, '-nfac', '6', '-nsolve', '30']
+    if ranks > 1:
+        cmd = ['mpiexec', '--allow-run-as-root', '--oversubscribe', '-n', str(ranks)] + cmd
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    m = re.search(r'unknowns (\d+) analysis_and_first_factorization ([0-9.eE+-]+) s factorization ([0-9.eE+-]+) s solve ([0-9.eE+-]+) s', proc.stdout)
+    if proc.returncode != 0 or not m:
+        print('mumps_alone on %d rank(s) failed (exit %d): %s' % (ranks, proc.returncode, proc.stderr.strip()[-300:]), file=sys.stderr)
+        return None
+    fac = float(m.group(3))
+    return {'unknowns': int(m.group(1)), 'analysis': max(float(m.group(2)) - fac, 1e-9), 'factorization': fac, 'solve': float(m.group(4))}
+
+
+def log_event_seconds(log, event):
+    """The time of a PETSc -log_view event (0 when it is not there)."""
+    m = re.search(r'^%s\s+\d+\s+\S+\s+([0-9.eE+-]+)' % re.escape(event), log, re.M)
+    return float(m.group(1)) if m else 0.0
+
+
+def mumps_ceiling(label, extra, block, mumps_solves):
+    """MUMPS alone on the first block of the paper case's block solver (-mesh_size_factor 0.5,
+    the options extra; its name block), 1 and 2 ranks, and the ceiling that puts on the step's
+    speed-up (see the docstring at the top).  mumps_solves: the -log_view events of the blocks
+    that MUMPS solves (the mesh block is PETSc's Cholesky)."""
+    if not os.path.exists(MUMPS_ALONE):
+        print('(MUMPS alone not measured: %s is not built)\n' % MUMPS_ALONE)
+        return
+    opts = ['-mesh_size_factor', '0.5'] + extra
+    matrix = os.path.join(work, block + '_block.bin')
+    for f in (matrix, matrix + '.info'):
+        if os.path.exists(f):
+            os.remove(f)
+    dump = stenofsi('paper 0.5, 1 step, the %s block written%s' % (block, label), 'paper.opts', ['-t_final', '0.01', '-newton_fieldsplit_%s_ksp_view_mat' % block, 'binary:' + matrix] + opts)
+    if not dump or not os.path.exists(matrix):
+        print('(MUMPS alone not measured: the %s block was not written)\n' % block)
+        return
+    runs = {1: [], 2: []}
+    for _ in range(max(a.repeat, 1)):
+        for n in (1, 2):
+            r = mumps_alone(matrix, n)
+            if r:
+                runs[n].append(r)
+    if not runs[1] or not runs[2]:
+        return
+    med = lambda n, k: sorted(r[k] for r in runs[n])[len(runs[n]) // 2]
+    print('### MUMPS alone on the %s block%s (%d unknowns; build/mumps_alone, 6 factorizations and 30 solves a run)\n' % (block, label, runs[1][0]['unknowns']))
+    print('| ranks | analysis (s) | numerical factorization (s) | solve (s) |')
+    print('|---|---|---|---|')
+    for n in (1, 2):
+        print('| %d | %.4f | %.4f | %.5f |' % (n, med(n, 'analysis'), med(n, 'factorization'), med(n, 'solve')))
+    up = {k: med(1, k) / med(2, k) for k in ('analysis', 'factorization', 'solve')}
+    print('\nMUMPS alone on 2 ranks: analysis %.2fx, factorization %.2fx, solve %.2fx (medians of %d)\n' % (up['analysis'], up['factorization'], up['solve'], len(runs[1])))
+    log = os.path.join(work, 'mpi_ceiling_log_view_%s.txt' % block)
+    one = stenofsi('paper 0.5, 1 rank, -log_view%s' % label, 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-log_view', 'ascii:' + log] + opts)
+    if not one or not os.path.exists(log):
+        return
+    text = open(log).read()
+    total = one['summary']['wall_time_s']['total']
+    analysis = log_event_seconds(text, 'MatLUFactorSym')
+    lu = log_event_seconds(text, 'MatLUFactorNum')
+    solves = sum(log_event_seconds(text, e) for e in mumps_solves)
+    rest = max(total - analysis - lu - solves, 0.0)
+    two = analysis / up['analysis'] + lu / up['factorization'] + solves / up['solve'] + rest / 2
+    print('ceiling of the step\'s speed-up on 2 ranks%s: %.2fx (the one-rank run of %d steps: %.2f s, of which MUMPS\'s analyses %.2f s, numerical factorizations %.2f s and its block solves %.2f s (%s), each sped up as MUMPS alone is on the %s block; the other %.2f s twice as fast)\n' % (
+        label, total / two, a.mpi_steps, total, analysis, lu, solves, ', '.join(mumps_solves), block, rest))
+
+
 print('Machine: %s, %d cores; stenofsi %s\n' % (os.uname().nodename, os.cpu_count(), sr.EXE))
 if 'paper' in sections:
     T = '%g' % (a.steps * 0.01)
@@ -258,14 +335,19 @@ if 'size' in sections:
     table([r for r in rows if r])
 if 'mpi' in sections:
     print('## MPI: the paper case at -mesh_size_factor 0.5, %d steps\n' % a.mpi_steps)
+    ceilings = []
     for label, opts in (('', []), (', -block_wall joint', ['-block_wall', 'joint'])):
         rows = rounds([lambda n=n: stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)])
         table(rows)
         spreads(rows)
+        ceilings.append((label, opts))
         if all(rows):
             s1, s2 = rows[0]['summary'], rows[1]['summary']
             print('speed-up %.2f (factorization %.2f, assembly %.2f, solve %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
                 rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'], rows[0]['solve'] / rows[1]['solve'],
                 s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
+    for label, opts in ceilings:  # the block solver's first block: the flow, or the flow with the wall
+        joint = '-block_wall' in opts and opts[opts.index('-block_wall') + 1] == 'joint'
+        mumps_ceiling(label, opts, 'flow_wall' if joint else 'flow', ['KSPSolve_FS_0'] if joint else ['KSPSolve_FS_0', 'KSPSolve_FS_1'])
 if not a.out:
     shutil.rmtree(work, ignore_errors=True)
