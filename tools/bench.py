@@ -29,11 +29,11 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
           on disk) and with -newton_linear_solver direct (the one-LU solve), for memory
   mpi     the paper case at -mesh_size_factor 0.5, 10 steps (--mpi-steps), on 1 and 2 MPI
           ranks, with the case file's block solver and again with -block_wall joint; then
-          for each, MUMPS alone (build/mumps_alone) on its first block (the flow; joint, the
-          flow with the wall) on 1 and 2 ranks, and the ceiling MUMPS's speed-ups put on the
-          step's: the one-rank run's MUMPS analyses,
-          factorizations and block solves (its -log_view) sped up as MUMPS alone is,
-          everything else twice as fast
+          for each, MUMPS alone (build/mumps_alone) on the blocks MUMPS factors (the flow and
+          the wall; joint, the flow with the wall) on 1 and 2 ranks, and the ceiling MUMPS's
+          speed-ups put on the step's: the one-rank run's MUMPS analyses and factorizations
+          (its -log_view) sped up as the best-scaling block's, each block's solves as its
+          own, everything else taken as twice as fast (nothing real is)
 
 usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--mpi-steps 10] [--repeat N] [--out DIR] [--freefem DIR] [--turtle DIR] [--turtle-src DIR]"""
 import argparse
@@ -215,73 +215,94 @@ def fit(xs, ys):
 MUMPS_ALONE = os.path.join(os.path.dirname(sr.EXE), 'mumps_alone')
 
 
-def mumps_alone(matrix, ranks):
-    """build/mumps_alone on matrix: {'unknowns', 'analysis', 'factorization', 'solve'} (s; the
-    analysis is the first factorization's time less a later one's) or None."""
-    cmd = [MUMPS_ALONE, '-f', matrix, '-nfac', '6', '-nsolve', '30']
+def mumps_alone(matrix, ranks, mumps_opts):
+    """build/mumps_alone on matrix (MUMPS's options mumps_opts): {'unknowns', 'analysis',
+    'factorization', 'solve'} (s; the analysis is the first factorization's time less a later
+    one's, so it holds the first touch of the factors' memory too) or None."""
+    cmd = [MUMPS_ALONE, '-f', matrix, '-nfac', '6', '-nsolve', '30'] + mumps_opts
     if ranks > 1:
         cmd = ['mpiexec', '--allow-run-as-root', '--oversubscribe', '-n', str(ranks)] + cmd
     proc = subprocess.run(cmd, capture_output=True, text=True)
     m = re.search(r'unknowns (\d+) analysis_and_first_factorization ([0-9.eE+-]+) s factorization ([0-9.eE+-]+) s solve ([0-9.eE+-]+) s', proc.stdout)
     if proc.returncode != 0 or not m:
-        print('mumps_alone on %d rank(s) failed (exit %d): %s' % (ranks, proc.returncode, proc.stderr.strip()[-300:]), file=sys.stderr)
+        why = [ln for ln in (proc.stdout + proc.stderr).splitlines() if 'PETSC ERROR: ' in ln and not re.search(r'PETSC ERROR: (-|#|Configure|Petsc Release|See https|.* on a .* named )', ln)]
+        print('mumps_alone on %d rank(s) failed (exit %d): %s' % (ranks, proc.returncode, ' '.join(l.split('PETSC ERROR: ', 1)[1] for l in why[:3]) or proc.stderr.strip()[-300:]), file=sys.stderr)
         return None
     fac = float(m.group(3))
     return {'unknowns': int(m.group(1)), 'analysis': max(float(m.group(2)) - fac, 1e-9), 'factorization': fac, 'solve': float(m.group(4))}
 
 
 def log_event_seconds(log, event):
-    """The time of a PETSc -log_view event (0 when it is not there)."""
+    """The time of a PETSc -log_view event, None when the log has no such event."""
     m = re.search(r'^%s\s+\d+\s+\S+\s+([0-9.eE+-]+)' % re.escape(event), log, re.M)
-    return float(m.group(1)) if m else 0.0
+    return float(m.group(1)) if m else None
 
 
-def mumps_ceiling(label, extra, block, mumps_solves):
-    """MUMPS alone on the first block of the paper case's block solver (-mesh_size_factor 0.5,
-    the options extra; its name block), 1 and 2 ranks, and the ceiling that puts on the step's
-    speed-up (see the docstring at the top).  mumps_solves: the -log_view events of the blocks
-    that MUMPS solves (the mesh block is PETSc's Cholesky)."""
+def mumps_ceiling(label, extra, blocks):
+    """MUMPS alone on the blocks of the paper case's block solver that MUMPS factors
+    (-mesh_size_factor 0.5 and the options extra; blocks: (name, the -log_view event of its
+    solves) in the split's order), 1 and 2 ranks, and the ceiling that puts on the step's
+    speed-up (see the docstring at the top).  An event that holds several blocks
+    (MatLUFactorSym, MatLUFactorNum) is sped up as the block that scales best, so that the
+    ceiling stays an upper bound."""
+    note = lambda why: print('(the ceiling%s is not measured: %s)\n' % (label, why))
     if not os.path.exists(MUMPS_ALONE):
-        print('(MUMPS alone not measured: %s is not built)\n' % MUMPS_ALONE)
-        return
+        return note('%s is not built' % MUMPS_ALONE)
+    if a.mpi_steps > 300:
+        return note('past 300 steps the rupture solve factors with MUMPS too, in the same events')
     opts = ['-mesh_size_factor', '0.5'] + extra
-    matrix = os.path.join(work, block + '_block.bin')
-    for f in (matrix, matrix + '.info'):
+    files = {b: os.path.join(work, '%s_block.bin' % b) for b, _ in blocks}
+    for f in list(files.values()) + [f + '.info' for f in files.values()]:
         if os.path.exists(f):
             os.remove(f)
-    dump = stenofsi('paper 0.5, 1 step, the %s block written%s' % (block, label), 'paper.opts', ['-t_final', '0.01', '-newton_fieldsplit_%s_ksp_view_mat' % block, 'binary:' + matrix] + opts)
-    if not dump or not os.path.exists(matrix):
-        print('(MUMPS alone not measured: the %s block was not written)\n' % block)
-        return
-    runs = {1: [], 2: []}
-    for _ in range(max(a.repeat, 1)):
+    dump_opts = sum((['-newton_fieldsplit_%s_ksp_view_mat' % b, 'binary:' + f] for b, f in files.items()), [])
+    dump = stenofsi('paper 0.5, 1 step, the blocks written%s' % label, 'paper.opts', ['-t_final', '0.01'] + dump_opts + opts)
+    missing = [b for b, f in files.items() if not os.path.exists(f)]
+    if not dump or missing:
+        return note('the %s block%s not written' % (', '.join(missing) or 'blocks', ' was' if len(missing) == 1 else 's were'))
+    up = {}
+    for b, _ in blocks:
+        # the run's own MUMPS options for the block, as MUMPS alone's (-newton_fieldsplit_<b>_mat_mumps_X v)
+        key = '-newton_fieldsplit_%s_mat_mumps_' % b
+        mumps_opts = sum((['-mat_mumps_' + extra[i][len(key):], extra[i + 1]] for i in range(len(extra) - 1) if extra[i].startswith(key)), [])
+        runs = {1: [], 2: []}
+        for _ in range(max(a.repeat, 1)):
+            for n in (1, 2):
+                r = mumps_alone(files[b], n, mumps_opts)
+                if r:
+                    runs[n].append(r)
+        if not runs[1] or not runs[2]:
+            return note('mumps_alone failed on the %s block' % b)
+        med = lambda n, k: sorted(r[k] for r in runs[n])[len(runs[n]) // 2]
+        print('### MUMPS alone on the %s block%s (%d unknowns; build/mumps_alone%s, 6 factorizations and 30 solves a run)\n' % (b, label, runs[1][0]['unknowns'], ' ' + ' '.join(mumps_opts) if mumps_opts else ''))
+        print('| ranks | analysis (s) | numerical factorization (s) | solve (s) |')
+        print('|---|---|---|---|')
         for n in (1, 2):
-            r = mumps_alone(matrix, n)
-            if r:
-                runs[n].append(r)
-    if not runs[1] or not runs[2]:
-        return
-    med = lambda n, k: sorted(r[k] for r in runs[n])[len(runs[n]) // 2]
-    print('### MUMPS alone on the %s block%s (%d unknowns; build/mumps_alone, 6 factorizations and 30 solves a run)\n' % (block, label, runs[1][0]['unknowns']))
-    print('| ranks | analysis (s) | numerical factorization (s) | solve (s) |')
-    print('|---|---|---|---|')
-    for n in (1, 2):
-        print('| %d | %.4f | %.4f | %.5f |' % (n, med(n, 'analysis'), med(n, 'factorization'), med(n, 'solve')))
-    up = {k: med(1, k) / med(2, k) for k in ('analysis', 'factorization', 'solve')}
-    print('\nMUMPS alone on 2 ranks: analysis %.2fx, factorization %.2fx, solve %.2fx (medians of %d)\n' % (up['analysis'], up['factorization'], up['solve'], len(runs[1])))
-    log = os.path.join(work, 'mpi_ceiling_log_view_%s.txt' % block)
+            print('| %d | %.4f | %.4f | %.5f |' % (n, med(n, 'analysis'), med(n, 'factorization'), med(n, 'solve')))
+        up[b] = {k: med(1, k) / med(2, k) for k in ('analysis', 'factorization', 'solve')}
+        print('\nMUMPS alone on 2 ranks, the %s block: analysis %.2fx, factorization %.2fx, solve %.2fx (medians of %d)\n' % (b, up[b]['analysis'], up[b]['factorization'], up[b]['solve'], len(runs[1])))
+        for f in (files[b], files[b] + '.info'):
+            os.remove(f)
+    log = os.path.join(work, 'mpi_ceiling_log_view.txt')
     one = stenofsi('paper 0.5, 1 rank, -log_view%s' % label, 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-log_view', 'ascii:' + log] + opts)
     if not one or not os.path.exists(log):
-        return
+        return note('the one-rank run with -log_view failed')
     text = open(log).read()
+    # the split as the events show it: one KSPSolve_FS_<k> per block, the mesh block (PETSc's
+    # Cholesky) the last
+    nsplit = sum(1 for k in range(8) if log_event_seconds(text, 'KSPSolve_FS_%d' % k) is not None)
+    if nsplit != len(blocks) + 1:
+        return note('the run\'s field split has %d blocks, not the %d expected (a merge?)' % (nsplit, len(blocks) + 1))
+    ev = {e: log_event_seconds(text, e) for e in ['MatLUFactorSym', 'MatLUFactorNum'] + [e for _, e in blocks]}
+    if None in ev.values():
+        return note('the -log_view has no %s' % ', '.join(e for e, v in ev.items() if v is None))
     total = one['summary']['wall_time_s']['total']
-    analysis = log_event_seconds(text, 'MatLUFactorSym')
-    lu = log_event_seconds(text, 'MatLUFactorNum')
-    solves = sum(log_event_seconds(text, e) for e in mumps_solves)
-    rest = max(total - analysis - lu - solves, 0.0)
-    two = analysis / up['analysis'] + lu / up['factorization'] + solves / up['solve'] + rest / 2
-    print('ceiling of the step\'s speed-up on 2 ranks%s: %.2fx (the one-rank run of %d steps: %.2f s, of which MUMPS\'s analyses %.2f s, numerical factorizations %.2f s and its block solves %.2f s (%s), each sped up as MUMPS alone is on the %s block; the other %.2f s twice as fast)\n' % (
-        label, total / two, a.mpi_steps, total, analysis, lu, solves, ', '.join(mumps_solves), block, rest))
+    best = lambda k: max(up[b][k] for b, _ in blocks)
+    mumps = ev['MatLUFactorSym'] + ev['MatLUFactorNum'] + sum(ev[e] for _, e in blocks)
+    rest = max(total - mumps, 0.0)
+    two = ev['MatLUFactorSym'] / best('analysis') + ev['MatLUFactorNum'] / best('factorization') + sum(ev[e] / up[b]['solve'] for b, e in blocks) + rest / 2
+    print('ceiling of the step\'s speed-up on 2 ranks%s: %.2fx (the one-rank run of %d steps: %.2f s, of which MUMPS\'s analyses %.2f s and numerical factorizations %.2f s, sped up as the best-scaling block\'s, %s, each sped up as its block\'s; the other %.2f s twice as fast)\n' % (
+        label, total / two, a.mpi_steps, total, ev['MatLUFactorSym'], ev['MatLUFactorNum'], ', '.join('the %s block\'s solves %.2f s (%s)' % (b, ev[e], e) for b, e in blocks), rest))
 
 
 print('Machine: %s, %d cores; stenofsi %s\n' % (os.uname().nodename, os.cpu_count(), sr.EXE))
@@ -340,14 +361,14 @@ if 'mpi' in sections:
         rows = rounds([lambda n=n: stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)])
         table(rows)
         spreads(rows)
-        ceilings.append((label, opts))
         if all(rows):
+            ceilings.append((label, opts))
             s1, s2 = rows[0]['summary'], rows[1]['summary']
             print('speed-up %.2f (factorization %.2f, assembly %.2f, solve %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
                 rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'], rows[0]['solve'] / rows[1]['solve'],
                 s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
-    for label, opts in ceilings:  # the block solver's first block: the flow, or the flow with the wall
+    for label, opts in ceilings:  # the blocks MUMPS factors: the flow and the wall, or the two as one
         joint = '-block_wall' in opts and opts[opts.index('-block_wall') + 1] == 'joint'
-        mumps_ceiling(label, opts, 'flow_wall' if joint else 'flow', ['KSPSolve_FS_0'] if joint else ['KSPSolve_FS_0', 'KSPSolve_FS_1'])
+        mumps_ceiling(label, opts, [('flow_wall', 'KSPSolve_FS_0')] if joint else [('flow', 'KSPSolve_FS_0'), ('wall', 'KSPSolve_FS_1')])
 if not a.out:
     shutil.rmtree(work, ignore_errors=True)

@@ -13,8 +13,9 @@
  * (-mat_mumps_icntl_7 5, ...), as in stenofsi's blocks.
  *
  * One line: the ranks, the unknowns, the analysis with the first numerical factorization,
- * the mean of -nfac numerical factorizations and of -nsolve solves after it, in seconds, and
- * the last solve's normwise backward error (the run fails above 1e-10). */
+ * the mean of -nfac numerical factorizations and of -nsolve solves after them (one solve
+ * before them untimed), in seconds, and the last solve's normwise backward error (the run
+ * fails when a checked solve's exceeds -max_backward_error, 1e-10). */
 #include <petscksp.h>
 
 static const char help[] = "MUMPS's LU factorization and solves of one matrix, timed alone.\n";
@@ -31,6 +32,27 @@ static PetscErrorCode CheckFactor(Mat F, const char *phase)
   PetscFunctionReturn(0);
 }
 
+/* The normwise backward error |b - A x| / (|A| |x| + |b|) (infinity norms) of a solve, which
+ * a backward-stable LU keeps near round-off however ill-conditioned the matrix (the flow with
+ * the wall is: its relative residual |b - A x| / |b| is 1e-4). */
+static PetscErrorCode BackwardError(Mat A, Vec b, Vec x, PetscReal *eta)
+{
+  PetscReal rnorm, anorm, xnorm, bnorm;
+  Vec       r;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecDuplicate(b, &r));
+  PetscCall(MatMult(A, x, r));
+  PetscCall(VecAXPY(r, -1.0, b));
+  PetscCall(VecNorm(r, NORM_INFINITY, &rnorm));
+  PetscCall(MatNorm(A, NORM_INFINITY, &anorm));
+  PetscCall(VecNorm(x, NORM_INFINITY, &xnorm));
+  PetscCall(VecNorm(b, NORM_INFINITY, &bnorm));
+  PetscCall(VecDestroy(&r));
+  *eta = rnorm / (anorm * xnorm + bnorm);
+  PetscFunctionReturn(0);
+}
+
 int main(int argc, char **argv)
 {
   Mat            A, F;
@@ -44,13 +66,14 @@ int main(int argc, char **argv)
   PetscBool      given;
   PetscMPIInt    size;
   PetscLogDouble t0, t1, t2, t3;
-  PetscReal      backward_error;
+  PetscReal      backward_error, max_backward_error = 1e-10;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "mumps_alone options", NULL);
   PetscCall(PetscOptionsString("-f", "the matrix, in PETSc's binary format", NULL, file, file, sizeof file, &given));
   PetscCall(PetscOptionsInt("-nfac", "numerical factorizations timed after the first [-]", NULL, nfac, &nfac, NULL));
   PetscCall(PetscOptionsInt("-nsolve", "solves timed [-]", NULL, nsolve, &nsolve, NULL));
+  PetscCall(PetscOptionsReal("-max_backward_error", "a solve whose normwise backward error |b - A x| / (|A| |x| + |b|) exceeds this fails the run [-]", NULL, max_backward_error, &max_backward_error, NULL));
   PetscOptionsEnd();
   PetscCheck(given && file[0], PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "give the matrix file: -f FILE (PETSc binary)");
   PetscCheck(nfac >= 1 && nsolve >= 1, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-nfac and -nsolve must be at least 1 (got %" PetscInt_FMT " and %" PetscInt_FMT ")", nfac, nsolve);
@@ -86,31 +109,25 @@ int main(int argc, char **argv)
     PetscCall(MatLUFactorNumeric(F, A, NULL));
     PetscCall(CheckFactor(F, "numerical factorization"));
   }
+  /* one solve untimed, checked: it sets up the scatters and work arrays that every later
+   * solve reuses */
+  PetscCall(KSPSolve(ksp, b, x));
+  PetscCall(BackwardError(A, b, x, &backward_error));
+  PetscCheck(backward_error <= max_backward_error, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "the first solve's backward error is %.3e, above -max_backward_error %.1e: the factorization is not the matrix's", (double)backward_error,
+             (double)max_backward_error);
   PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
   PetscCall(PetscTime(&t2));
   for (PetscInt k = 0; k < nsolve; k++) PetscCall(KSPSolve(ksp, b, x));
   PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
   PetscCall(PetscTime(&t3));
-  { /* the solve is checked by its normwise backward error |b - A x| / (|A| |x| + |b|) (infinity
-     * norms), which a backward-stable LU keeps near round-off however ill-conditioned the
-     * block (the flow with the wall is: its relative residual |b - A x| / |b| is 1e-4): a time
-     * of a wrong solve would be read as a speed too */
-    PetscReal rnorm, anorm, xnorm, bnorm;
-    Vec       r;
-    PetscCall(VecDuplicate(b, &r));
-    PetscCall(MatMult(A, x, r));
-    PetscCall(VecAXPY(r, -1.0, b));
-    PetscCall(VecNorm(r, NORM_INFINITY, &rnorm));
-    PetscCall(MatNorm(A, NORM_INFINITY, &anorm));
-    PetscCall(VecNorm(x, NORM_INFINITY, &xnorm));
-    PetscCall(VecNorm(b, NORM_INFINITY, &bnorm));
-    PetscCall(VecDestroy(&r));
-    backward_error = rnorm / (anorm * xnorm + bnorm);
-    PetscCheck(backward_error <= 1e-10, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "the solve's backward error is %.3e: the factorization is not the matrix's", (double)backward_error);
-  }
+  /* the last solve's error: a time of a wrong solve would be read as a speed too (the first,
+   * untimed, was checked before the timing) */
+  PetscCall(BackwardError(A, b, x, &backward_error));
+  PetscCheck(backward_error <= max_backward_error, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "the solve's backward error is %.3e, above -max_backward_error %.1e: the factorization is not the matrix's", (double)backward_error,
+             (double)max_backward_error);
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
   PetscCall(MatGetSize(A, &n, NULL));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mumps_alone: ranks %d unknowns %" PetscInt_FMT " analysis_and_first_factorization %.4f s factorization %.4f s solve %.5f s backward_error %.1e\n", size, n, t1 - t0, (t2 - t1) / nfac, (t3 - t2) / nsolve,
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mumps_alone: ranks %d unknowns %" PetscInt_FMT " analysis_and_first_factorization %.4e s factorization %.4e s solve %.4e s backward_error %.1e\n", size, n, t1 - t0, (t2 - t1) / nfac, (t3 - t2) / nsolve,
                         (double)backward_error));
 
   PetscCall(KSPDestroy(&ksp));
