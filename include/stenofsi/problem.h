@@ -144,13 +144,18 @@ struct _n_FsiProblem {
   PetscBool *ale_block_ready; /* [nblocks] integrated */
 
   /* the Jacobian's coordinate pattern (assemble.c), shared by every matrix of the problem:
-   * each element-matrix entry's place in the matrix's value array (one process), or the
-   * values handed to PETSc's COO assembly (several) */
+   * each element-matrix entry's place in the matrix's values.  One process: its index in the
+   * AIJ values.  Several: an entry of a row this rank owns has its index in the diagonal
+   * block's values (< nnz) or nnz + its index in the off-diagonal block's; an entry of a row
+   * another rank owns is the remote entry -2 - m, added through MatSetValues */
   PetscCount   ncoo, coo_strong_offset;
-  PetscCount  *coo_cell_offset; /* [ncells] */
-  PetscInt    *coo_position;    /* [ncoo] one process: the entry's index in the AIJ values (-1: none) */
-  PetscInt     nnz;             /* one process: the matrix's nonzeros */
-  PetscScalar *coo_values;      /* several processes: [ncoo] */
+  PetscCount  *coo_cell_offset;         /* [ncells] */
+  PetscInt    *coo_position;            /* [ncoo] (-1: none) */
+  PetscInt     nnz;                     /* the (diagonal block's) nonzeros */
+  PetscInt     nnz_off;                 /* several processes: the off-diagonal block's nonzeros */
+  PetscInt     nremote;                 /* several processes: the entries of rows other ranks own */
+  PetscInt    *remote_row, *remote_col; /* [nremote] their global row and column */
+  PetscScalar *remote_values;           /* [nremote] workspace */
 
   FsiJacobianType jacobian_type;
   PetscReal       fd_relative_step;

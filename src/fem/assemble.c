@@ -252,19 +252,23 @@ PetscErrorCode FsiProblemResidualMagnitude(FsiProblem prob, const FsiAssemblyCon
   PetscFunctionReturn(0);
 }
 
-/* Where the entries go (the pattern's two forms, see FsiProblemCreateMatrix): added into the
- * matrix's values at their positions (one process), or written into the COO value array that
- * MatSetValuesCOO sums (several).  Entry i of the pattern's list gets v. */
+/* Where the entries go (see FsiProblemCreateMatrix): added into the matrix's values at their
+ * positions, and on several processes those of rows another rank owns into the remote
+ * values, which MatSetValues then sends.  Entry i of the pattern's list gets v. */
 typedef struct {
-  PetscScalar    *a;   /* one process: the AIJ values */
-  const PetscInt *pos; /* one process: the positions (-1: a row or column the layout leaves out) */
-  PetscScalar    *val; /* several: the COO values */
+  PetscScalar    *a;      /* the AIJ values (several processes: the diagonal block's) */
+  PetscScalar    *o;      /* several processes: the off-diagonal block's values */
+  PetscInt        nnz_a;  /* the entries of a */
+  const PetscInt *pos;    /* the positions (-1: a row or column the layout leaves out) */
+  PetscScalar    *remote; /* several processes: the remote entries' values */
 } EntrySink;
 
 static inline void SinkEntry(const EntrySink *sink, PetscCount i, PetscScalar v)
 {
-  if (!sink->a) sink->val[i] = v;
-  else if (sink->pos[i] >= 0) sink->a[sink->pos[i]] += v;
+  const PetscInt p = sink->pos[i];
+  if (p >= sink->nnz_a) sink->o[p - sink->nnz_a] += v;
+  else if (p >= 0) sink->a[p] += v;
+  else if (p < -1) sink->remote[-2 - p] += v;
 }
 
 /* A cell's element matrix Ke (NULL: zeros) into its block of n x n entries at off. */
@@ -289,7 +293,8 @@ static void StrongJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, const
 
 PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx, Vec U, Mat J)
 {
-  EntrySink      sink = {NULL, prob->coo_position, prob->coo_values};
+  EntrySink      sink = {NULL, NULL, prob->nnz, prob->coo_position, prob->remote_values};
+  Mat            Ad = J, Ao = NULL; /* several processes: the diagonal and off-diagonal blocks */
   PetscReal     *Ke;
   FsiCellSource  src;
   PetscLogDouble t0, t1;
@@ -298,11 +303,16 @@ PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx
   PetscCall(RegisterEvents());
   PetscCall(PetscLogEventBegin(EventJacobian, 0, 0, 0, 0));
   PetscCall(PetscTime(&t0));
+  PetscCheck(prob->coo_position, prob->comm, PETSC_ERR_ORDER, "the Jacobian's matrix must come from FsiProblemCreateMatrix");
   PetscCall(PetscMalloc1(FSI_MAX_SLOTS * FSI_MAX_SLOTS, &Ke));
-  if (prob->coo_position) {
-    PetscCall(MatSeqAIJGetArrayWrite(J, &sink.a));
-    PetscCall(PetscArrayzero(sink.a, prob->nnz));
+  if (prob->part.size > 1) {
+    PetscCall(MatMPIAIJGetSeqAIJ(J, &Ad, &Ao, NULL));
+    PetscCall(MatSeqAIJGetArrayWrite(Ao, &sink.o));
+    PetscCall(PetscArrayzero(sink.o, prob->nnz_off));
+    PetscCall(PetscArrayzero(sink.remote, prob->nremote));
   }
+  PetscCall(MatSeqAIJGetArrayWrite(Ad, &sink.a));
+  PetscCall(PetscArrayzero(sink.a, prob->nnz));
   PetscCall(FsiCellSourceGet(prob, ctx, U, &src));
   for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
     FsiCell          cell;
@@ -321,8 +331,14 @@ PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx
   PetscCall(FsiCellSourceRestore(prob, ctx, &src));
   PetscCall(PetscFree(Ke));
   StrongJacobian(prob, ctx, &sink);
-  if (sink.a) PetscCall(MatSeqAIJRestoreArrayWrite(J, &sink.a));
-  else PetscCall(MatSetValuesCOO(J, sink.val, INSERT_VALUES));
+  PetscCall(MatSeqAIJRestoreArrayWrite(Ad, &sink.a));
+  if (Ao) {
+    PetscCall(MatSeqAIJRestoreArrayWrite(Ao, &sink.o));
+    /* the entries of rows other ranks own: into the stash, summed there by the assembly */
+    for (PetscInt m = 0; m < prob->nremote; m++) PetscCall(MatSetValue(J, prob->remote_row[m], prob->remote_col[m], sink.remote[m], ADD_VALUES));
+    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  }
   PetscCall(PetscTime(&t1));
   prob->timers.assembly += t1 - t0;
   PetscCall(PetscLogEventEnd(EventJacobian, 0, 0, 0, 0));
@@ -332,13 +348,14 @@ PetscErrorCode FsiProblemJacobian(FsiProblem prob, const FsiAssemblyContext *ctx
 /* The matrix's pattern, from the mesh: every (row, column) pair an owned cell or a strong
  * row can touch, whatever the context, so that the pattern never changes and MUMPS keeps its
  * symbolic factorization.  Each cell's element matrix is a block of the entry list at the
- * cell's offset; two forms of it:
- *   one process: the compressed rows built here (sorted, duplicates merged) and each entry's
- *     position in the matrix's values, 4 bytes an entry: the assembly adds into the matrix
- *     directly, with no value array and no PETSc COO map (16 bytes an entry between them:
- *     at 320k unknowns 0.45 GB);
- *   several processes: PETSc's COO assembly (MatSetPreallocationCOO / MatSetValuesCOO), which
- *     also sends the entries of rows another rank owns.
+ * cell's offset, and each entry has its position in the matrix's values, 4 bytes an entry:
+ * the assembly adds into the matrix directly, with no value array and no PETSc COO map (16
+ * bytes an entry between them: at 320k unknowns 0.45 GB).
+ *   one process: the compressed rows built here (sorted, duplicates merged);
+ *   several processes: the rows this rank owns, built here from every cell that touches them
+ *     (the mesh is on every rank, so no exchange is needed), in the diagonal and off-diagonal
+ *     blocks of an MPIAIJ matrix; an owned cell's entry in a row another rank owns (at the
+ *     partition's edge) is a remote entry, sent by MatSetValues and the assembly.
  * The (row, column) lists exist only while the pattern is built. */
 static PetscErrorCode COOOffsets(FsiProblem prob)
 {
@@ -445,6 +462,118 @@ static PetscErrorCode BuildRows(PetscInt N, PetscCount n, const PetscInt *ci, co
   PetscFunctionReturn(0);
 }
 
+/* Several processes: the entries of every cell (whoever owns it) and strong row in the rows
+ * this rank owns, rows counted from rstart (ri, rj; n of them; allocated here). */
+static PetscErrorCode OwnedRowEntries(FsiProblem prob, PetscCount *n, PetscInt **ri, PetscInt **rj)
+{
+  const FsiLayout     L   = prob->layout;
+  const FsiCellSource src = {0};
+  PetscCount          cnt = 0;
+
+  PetscFunctionBeginUser;
+  for (int pass = 0; pass < 2; pass++) {
+    cnt = 0;
+    for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
+      FsiCell cell;
+      FsiCellGather(L, &src, c, prob->region_incompressible[prob->mesh->cell_region[c]], &cell);
+      for (PetscInt r = 0; r < cell.nslots; r++) {
+        if (cell.rows[r] < L->rstart || cell.rows[r] >= L->rend) continue;
+        for (PetscInt q = 0; q < cell.nslots; q++) {
+          if (cell.cols[q] < 0 || StructurallyZero(&cell, r, q)) continue;
+          if (pass) {
+            (*ri)[cnt] = cell.rows[r] - L->rstart;
+            (*rj)[cnt] = cell.cols[q];
+          }
+          cnt++;
+        }
+      }
+    }
+    for (PetscInt k = 0; k < L->nstrong; k++) {
+      const FsiStrongRow *st = &L->strong[k];
+      if (pass) {
+        (*ri)[cnt] = (*ri)[cnt + 1] = st->row - L->rstart;
+        (*rj)[cnt]                  = st->row;
+        (*rj)[cnt + 1]              = st->kind == FSI_STRONG_KINEMATIC ? st->xi_col : -1;
+      }
+      cnt += 2;
+    }
+    if (!pass) PetscCall(PetscMalloc2(cnt + 1, ri, cnt + 1, rj));
+  }
+  *n = cnt;
+  PetscFunctionReturn(0);
+}
+
+/* Several processes: J (MPIAIJ) with the owned rows' pattern, and the position of each entry
+ * of the list (ci, cj) in its blocks' values, or its remote entry. */
+static PetscErrorCode CreateMatrixSeveral(FsiProblem prob, const PetscInt *ci, const PetscInt *cj, Mat J)
+{
+  const FsiLayout L    = prob->layout;
+  const PetscInt  nown = L->rend - L->rstart;
+  PetscCount      n    = 0;
+  PetscInt       *ri, *rj, *pos, *rowptr, *cols, nnz, cstart, cend, nd, no, ncols_o, nremote = 0;
+  const PetscInt *di, *dj, *oi, *oj, *garray;
+  PetscBool       done;
+  Mat             Ad, Ao;
+
+  PetscFunctionBeginUser;
+  PetscCall(OwnedRowEntries(prob, &n, &ri, &rj));
+  PetscCall(PetscMalloc1(n + 1, &pos));
+  PetscCall(BuildRows(nown, n, ri, rj, &rowptr, &cols, pos, &nnz));
+  PetscCall(PetscFree2(ri, rj));
+  PetscCall(PetscFree(pos));
+  PetscCall(MatMPIAIJSetPreallocationCSR(J, rowptr, cols, NULL)); /* assembled, values zero */
+  PetscCall(PetscFree(rowptr));
+  PetscCall(PetscFree(cols));
+  PetscCall(MatSetOption(J, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE)); /* a remote entry outside the pattern is an error, not a new entry */
+
+  PetscCall(MatGetOwnershipRangeColumn(J, &cstart, &cend));
+  PetscCall(MatMPIAIJGetSeqAIJ(J, &Ad, &Ao, &garray));
+  PetscCall(MatGetSize(Ao, NULL, &ncols_o));
+  PetscCall(MatGetRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &nd, &di, &dj, &done));
+  PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "no row structure of the diagonal block");
+  PetscCall(MatGetRowIJ(Ao, 0, PETSC_FALSE, PETSC_FALSE, &no, &oi, &oj, &done));
+  PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "no row structure of the off-diagonal block");
+  prob->nnz     = di[nd];
+  prob->nnz_off = oi[no];
+  if (!prob->coo_position) PetscCall(PetscMalloc1(prob->ncoo + 1, &prob->coo_position));
+  for (int pass = 0; pass < 2; pass++) {
+    nremote = 0;
+    for (PetscCount k = 0; k < prob->ncoo; k++) {
+      const PetscInt row = ci[k], col = cj[k];
+      PetscInt       p = -1;
+      if (row < 0 || col < 0) p = -1;
+      else if (row < L->rstart || row >= L->rend) {
+        if (pass) {
+          prob->remote_row[nremote] = row;
+          prob->remote_col[nremote] = col;
+        }
+        p = -2 - nremote++;
+      } else {
+        const PetscInt r  = row - L->rstart;
+        PetscInt       at = -1, g = -1; /* PetscFindInt: the index in a sorted list, negative if absent */
+        if (col >= cstart && col < cend) {
+          PetscCall(PetscFindInt(col - cstart, di[r + 1] - di[r], dj + di[r], &at));
+          if (at >= 0) p = di[r] + at;
+        } else {
+          PetscCall(PetscFindInt(col, ncols_o, garray, &g));
+          if (g >= 0) PetscCall(PetscFindInt(g, oi[r + 1] - oi[r], oj + oi[r], &at));
+          if (g >= 0 && at >= 0) p = prob->nnz + oi[r] + at;
+        }
+        PetscCheck(p >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "entry (%" PetscInt_FMT ", %" PetscInt_FMT ") is not in the owned rows' pattern", row, col);
+      }
+      if (pass) prob->coo_position[k] = p;
+    }
+    if (!pass) {
+      PetscCall(PetscFree3(prob->remote_row, prob->remote_col, prob->remote_values));
+      PetscCall(PetscMalloc3(nremote + 1, &prob->remote_row, nremote + 1, &prob->remote_col, nremote + 1, &prob->remote_values));
+    }
+  }
+  prob->nremote = nremote;
+  PetscCall(MatRestoreRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &nd, &di, &dj, &done));
+  PetscCall(MatRestoreRowIJ(Ao, 0, PETSC_FALSE, PETSC_FALSE, &no, &oi, &oj, &done));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiProblemCreateMatrix(FsiProblem prob, Mat *J)
 {
   const FsiLayout L    = prob->layout;
@@ -470,12 +599,7 @@ PetscErrorCode FsiProblemCreateMatrix(FsiProblem prob, Mat *J)
     PetscCheck((PetscInt)info.nz_used == prob->nnz, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the matrix holds %g nonzeros, its pattern %" PetscInt_FMT ": the positions would miss", (double)info.nz_used, prob->nnz);
     PetscCall(PetscFree(rowptr));
     PetscCall(PetscFree(cols));
-  } else {
-    PetscCall(MatSetPreallocationCOO(*J, prob->ncoo, i, j));
-    if (!prob->coo_values) PetscCall(PetscCalloc1(prob->ncoo + 1, &prob->coo_values));
-    PetscCall(PetscArrayzero(prob->coo_values, prob->ncoo));
-    PetscCall(MatSetValuesCOO(*J, prob->coo_values, INSERT_VALUES)); /* assembled, values zero */
-  }
+  } else PetscCall(CreateMatrixSeveral(prob, i, j, *J));
   PetscCall(PetscFree2(i, j));
   PetscFunctionReturn(0);
 }

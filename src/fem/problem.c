@@ -402,8 +402,8 @@ PetscErrorCode FsiProblemDestroy(FsiProblem *prob)
   PetscCall(PetscFree(p->mu_hat_point));
   PetscCall(FsiHistoryDestroy(&p->history));
   PetscCall(PetscFree(p->coo_cell_offset));
-  PetscCall(PetscFree(p->coo_values));
   PetscCall(PetscFree(p->coo_position));
+  PetscCall(PetscFree3(p->remote_row, p->remote_col, p->remote_values));
   PetscCall(PetscFree(p->ale_cell_factor));
   PetscCall(PetscFree(p->cell_geometry));
   PetscCall(PetscFree(p->ale_block_index));
