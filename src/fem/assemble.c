@@ -418,15 +418,16 @@ static PetscErrorCode COOIndices(FsiProblem prob, PetscInt *coo_i, PetscInt *coo
   PetscFunctionReturn(0);
 }
 
-/* One process: the compressed rows of the entry list (ci, cj; a negative index: no entry),
- * and each entry's position among them (pos, -1 for none).  The entries are bucketed by row
- * in list order, each row's bucket sorted by column, and equal columns merged. */
+/* The compressed rows of the entry list (ci, cj; a negative index: no entry), N rows (one
+ * process: all of them; several: the owned ones, counted from rstart), and each entry's
+ * position among them (pos, -1 for none).  The entries are bucketed by row in list order,
+ * each row's bucket sorted by column, and equal columns merged. */
 static PetscErrorCode BuildRows(PetscInt N, PetscCount n, const PetscInt *ci, const PetscInt *cj, PetscInt **rowptr_out, PetscInt **cols_out, PetscInt *pos, PetscInt *nnz_out)
 {
   PetscInt *start, *fill, *order, *key, *rowptr, *cols, nnz = 0, longest = 0;
 
   PetscFunctionBeginUser;
-  PetscCheck(n < PETSC_MAX_INT, PETSC_COMM_SELF, PETSC_ERR_SUP, "the Jacobian has %" PetscCount_FMT " element-matrix entries, more than 32-bit indices hold: run on several processes", n);
+  PetscCheck(n < PETSC_MAX_INT, PETSC_COMM_SELF, PETSC_ERR_SUP, "the Jacobian's rows on this process have %" PetscCount_FMT " element-matrix entries, more than 32-bit indices hold: run on more processes", n);
   PetscCall(PetscCalloc2(N + 1, &start, N, &fill));
   for (PetscCount k = 0; k < n; k++)
     if (ci[k] >= 0 && cj[k] >= 0) start[ci[k] + 1]++;
@@ -517,14 +518,16 @@ static PetscErrorCode CreateMatrixSeveral(FsiProblem prob, const PetscInt *ci, c
 
   PetscFunctionBeginUser;
   PetscCall(OwnedRowEntries(prob, &n, &ri, &rj));
-  PetscCall(PetscMalloc1(n + 1, &pos));
+  PetscCall(PetscMalloc1(n + 1, &pos)); /* BuildRows's positions: of no use here */
   PetscCall(BuildRows(nown, n, ri, rj, &rowptr, &cols, pos, &nnz));
   PetscCall(PetscFree2(ri, rj));
   PetscCall(PetscFree(pos));
   PetscCall(MatMPIAIJSetPreallocationCSR(J, rowptr, cols, NULL)); /* assembled, values zero */
   PetscCall(PetscFree(rowptr));
   PetscCall(PetscFree(cols));
-  PetscCall(MatSetOption(J, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE)); /* a remote entry outside the pattern is an error, not a new entry */
+  /* said, though the CSR preallocation sets it too: a remote entry outside the owner's
+   * pattern is an error, never a new entry (the pattern, and MUMPS's analysis, stay fixed) */
+  PetscCall(MatSetOption(J, MAT_NEW_NONZERO_LOCATION_ERR, PETSC_TRUE));
 
   PetscCall(MatGetOwnershipRangeColumn(J, &cstart, &cend));
   PetscCall(MatMPIAIJGetSeqAIJ(J, &Ad, &Ao, &garray));
@@ -535,42 +538,45 @@ static PetscErrorCode CreateMatrixSeveral(FsiProblem prob, const PetscInt *ci, c
   PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "no row structure of the off-diagonal block");
   prob->nnz     = di[nd];
   prob->nnz_off = oi[no];
+  PetscCheck(prob->nnz + prob->nnz_off == nnz, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the matrix holds %" PetscInt_FMT " nonzeros in its owned rows, their pattern %" PetscInt_FMT ": the positions would miss", prob->nnz + prob->nnz_off, nnz);
   if (!prob->coo_position) PetscCall(PetscMalloc1(prob->ncoo + 1, &prob->coo_position));
-  for (int pass = 0; pass < 2; pass++) {
-    nremote = 0;
-    for (PetscCount k = 0; k < prob->ncoo; k++) {
-      const PetscInt row = ci[k], col = cj[k];
-      PetscInt       p = -1;
-      if (row < 0 || col < 0) p = -1;
-      else if (row < L->rstart || row >= L->rend) {
-        if (pass) {
-          prob->remote_row[nremote] = row;
-          prob->remote_col[nremote] = col;
-        }
-        p = -2 - nremote++;
-      } else {
-        const PetscInt r  = row - L->rstart;
-        PetscInt       at = -1, g = -1; /* PetscFindInt: the index in a sorted list, negative if absent */
-        if (col >= cstart && col < cend) {
-          PetscCall(PetscFindInt(col - cstart, di[r + 1] - di[r], dj + di[r], &at));
-          if (at >= 0) p = di[r] + at;
-        } else {
-          PetscCall(PetscFindInt(col, ncols_o, garray, &g));
-          if (g >= 0) PetscCall(PetscFindInt(g, oi[r + 1] - oi[r], oj + oi[r], &at));
-          if (g >= 0 && at >= 0) p = prob->nnz + oi[r] + at;
-        }
-        PetscCheck(p >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "entry (%" PetscInt_FMT ", %" PetscInt_FMT ") is not in the owned rows' pattern", row, col);
-      }
-      if (pass) prob->coo_position[k] = p;
-    }
-    if (!pass) {
-      PetscCall(PetscFree3(prob->remote_row, prob->remote_col, prob->remote_values));
-      PetscCall(PetscMalloc3(nremote + 1, &prob->remote_row, nremote + 1, &prob->remote_col, nremote + 1, &prob->remote_values));
-    }
-  }
+  for (PetscCount k = 0; k < prob->ncoo; k++) nremote += (ci[k] >= 0 && cj[k] >= 0 && (ci[k] < L->rstart || ci[k] >= L->rend));
+  PetscCall(PetscFree3(prob->remote_row, prob->remote_col, prob->remote_values));
+  PetscCall(PetscMalloc3(nremote + 1, &prob->remote_row, nremote + 1, &prob->remote_col, nremote + 1, &prob->remote_values));
   prob->nremote = nremote;
+  nremote       = 0;
+  for (PetscCount k = 0; k < prob->ncoo; k++) {
+    const PetscInt row = ci[k], col = cj[k];
+    PetscInt       p = -1; /* no entry: a row or column the layout leaves out */
+    if (row < 0 || col < 0) p = -1;
+    else if (row < L->rstart || row >= L->rend) {
+      prob->remote_row[nremote] = row;
+      prob->remote_col[nremote] = col;
+      p                         = -2 - nremote++;
+    } else {
+      const PetscInt r  = row - L->rstart;
+      PetscInt       at = -1, g = -1; /* PetscFindInt: the index in a sorted list, negative if absent */
+      if (col >= cstart && col < cend) {
+        PetscCall(PetscFindInt(col - cstart, di[r + 1] - di[r], dj + di[r], &at));
+        if (at >= 0) p = di[r] + at;
+      } else {
+        PetscCall(PetscFindInt(col, ncols_o, garray, &g));
+        if (g >= 0) PetscCall(PetscFindInt(g, oi[r + 1] - oi[r], oj + oi[r], &at));
+        if (g >= 0 && at >= 0) p = prob->nnz + oi[r] + at;
+      }
+      PetscCheck(p >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "entry (%" PetscInt_FMT ", %" PetscInt_FMT ") is not in the owned rows' pattern", row, col);
+    }
+    prob->coo_position[k] = p;
+  }
   PetscCall(MatRestoreRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &nd, &di, &dj, &done));
   PetscCall(MatRestoreRowIJ(Ao, 0, PETSC_FALSE, PETSC_FALSE, &no, &oi, &oj, &done));
+  /* the remote entries sent once now, as zeros: one outside its owner's pattern fails here,
+   * at creation, and every later assembly sends the same entries, so the stash may reuse
+   * this one's communication (MAT_SUBSET_OFF_PROC_ENTRIES) */
+  for (PetscInt m = 0; m < prob->nremote; m++) PetscCall(MatSetValue(J, prob->remote_row[m], prob->remote_col[m], 0.0, ADD_VALUES));
+  PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatSetOption(J, MAT_SUBSET_OFF_PROC_ENTRIES, PETSC_TRUE));
   PetscFunctionReturn(0);
 }
 
