@@ -73,6 +73,11 @@ def slug(name):
     return re.sub(r'[^A-Za-z0-9.]+', '_', name).strip('_')
 
 
+def on_ranks(cmd, ranks):
+    """cmd run on that many MPI ranks (itself on one)."""
+    return ['mpiexec', '--allow-run-as-root', '--oversubscribe', '-n', str(ranks)] + cmd if ranks > 1 else cmd
+
+
 def run_measured(cmd, log=None, env=None):
     """Run cmd; returns (returncode, wall s, peak RSS of the process tree in MB, stderr).
     log: a file to keep its stdout and stderr in instead (the stderr returned is then '')."""
@@ -91,9 +96,7 @@ def stenofsi(name, case, opts, ranks=1):
     out = os.path.join(work, slug(name))
     shutil.rmtree(out, ignore_errors=True)
     cmd = [sr.EXE, os.path.join(CASES, case), '-output_dir', out, '-quiet', '-output_every', '0', '-output_times', ''] + opts
-    if ranks > 1:
-        cmd = ['mpiexec', '--allow-run-as-root', '--oversubscribe', '-n', str(ranks)] + cmd
-    rc, wall, rss, err = run_measured(cmd)
+    rc, wall, rss, err = run_measured(on_ranks(cmd, ranks))
     s = sr.summary(out)
     if rc != 0 or s is None:
         print('%s: failed (exit %d): %s' % (name, rc, err.strip()[-200:]), file=sys.stderr)
@@ -219,10 +222,7 @@ def mumps_alone(matrix, ranks, mumps_opts):
     """build/mumps_alone on matrix (MUMPS's options mumps_opts): {'unknowns', 'analysis',
     'factorization', 'solve'} (s; the analysis is the first factorization's time less a later
     one's, so it holds the first touch of the factors' memory too) or None."""
-    cmd = [MUMPS_ALONE, '-f', matrix, '-nfac', '6', '-nsolve', '30'] + mumps_opts
-    if ranks > 1:
-        cmd = ['mpiexec', '--allow-run-as-root', '--oversubscribe', '-n', str(ranks)] + cmd
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    proc = subprocess.run(on_ranks([MUMPS_ALONE, '-f', matrix, '-nfac', '6', '-nsolve', '30'] + mumps_opts, ranks), capture_output=True, text=True)
     m = re.search(r'unknowns (\d+) analysis_and_first_factorization ([0-9.eE+-]+) s factorization ([0-9.eE+-]+) s solve ([0-9.eE+-]+) s', proc.stdout)
     if proc.returncode != 0 or not m:
         why = [ln for ln in (proc.stdout + proc.stderr).splitlines() if 'PETSC ERROR: ' in ln and not re.search(r'PETSC ERROR: (-|#|Configure|Petsc Release|See https|.* on a .* named )', ln)]
@@ -357,18 +357,18 @@ if 'size' in sections:
 if 'mpi' in sections:
     print('## MPI: the paper case at -mesh_size_factor 0.5, %d steps\n' % a.mpi_steps)
     ceilings = []
-    for label, opts in (('', []), (', -block_wall joint', ['-block_wall', 'joint'])):
+    # each layout with the blocks MUMPS factors in it, and the -log_view event of each one's solves
+    for label, opts, blocks in (('', [], [('flow', 'KSPSolve_FS_0'), ('wall', 'KSPSolve_FS_1')]), (', -block_wall joint', ['-block_wall', 'joint'], [('flow_wall', 'KSPSolve_FS_0')])):
         rows = rounds([lambda n=n: stenofsi('paper 0.5, %d rank%s%s' % (n, 's' if n > 1 else '', label), 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-mesh_size_factor', '0.5'] + opts, ranks=n) for n in (1, 2)])
         table(rows)
         spreads(rows)
         if all(rows):
-            ceilings.append((label, opts))
+            ceilings.append((label, opts, blocks))
             s1, s2 = rows[0]['summary'], rows[1]['summary']
             print('speed-up %.2f (factorization %.2f, assembly %.2f, solve %.2f); Newton iterations %d and %d; factorizations %d and %d\n' % (
                 rows[0]['per_step'] / rows[1]['per_step'], rows[0]['factorization'] / rows[1]['factorization'], rows[0]['assembly'] / rows[1]['assembly'], rows[0]['solve'] / rows[1]['solve'],
                 s1['newton']['total'], s2['newton']['total'], s1['factorizations'], s2['factorizations']))
-    for label, opts in ceilings:  # the blocks MUMPS factors: the flow and the wall, or the two as one
-        joint = '-block_wall' in opts and opts[opts.index('-block_wall') + 1] == 'joint'
-        mumps_ceiling(label, opts, [('flow_wall', 'KSPSolve_FS_0')] if joint else [('flow', 'KSPSolve_FS_0'), ('wall', 'KSPSolve_FS_1')])
+    for label, opts, blocks in ceilings:
+        mumps_ceiling(label, opts, blocks)
 if not a.out:
     shutil.rmtree(work, ignore_errors=True)

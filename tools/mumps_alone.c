@@ -34,8 +34,9 @@ static PetscErrorCode CheckFactor(Mat F, const char *phase)
 
 /* The normwise backward error |b - A x| / (|A| |x| + |b|) (infinity norms) of a solve, which
  * a backward-stable LU keeps near round-off however ill-conditioned the matrix (the flow with
- * the wall is: its relative residual |b - A x| / |b| is 1e-4). */
-static PetscErrorCode BackwardError(Mat A, Vec b, Vec x, PetscReal *eta)
+ * the wall is: its relative residual |b - A x| / |b| is 1e-4), into eta; above max_eta the
+ * solve, the which one, fails the run. */
+static PetscErrorCode CheckSolve(Mat A, Vec b, Vec x, PetscReal max_eta, const char *which, PetscReal *eta)
 {
   PetscReal rnorm, anorm, xnorm, bnorm;
   Vec       r;
@@ -50,6 +51,7 @@ static PetscErrorCode BackwardError(Mat A, Vec b, Vec x, PetscReal *eta)
   PetscCall(VecNorm(b, NORM_INFINITY, &bnorm));
   PetscCall(VecDestroy(&r));
   *eta = rnorm / (anorm * xnorm + bnorm);
+  PetscCheck(*eta <= max_eta, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "the %s solve's backward error is %.3e, above -max_backward_error %.1e: the factorization is not the matrix's", which, (double)*eta, (double)max_eta);
   PetscFunctionReturn(0);
 }
 
@@ -112,9 +114,7 @@ int main(int argc, char **argv)
   /* one solve untimed, checked: it sets up the scatters and work arrays that every later
    * solve reuses */
   PetscCall(KSPSolve(ksp, b, x));
-  PetscCall(BackwardError(A, b, x, &backward_error));
-  PetscCheck(backward_error <= max_backward_error, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "the first solve's backward error is %.3e, above -max_backward_error %.1e: the factorization is not the matrix's", (double)backward_error,
-             (double)max_backward_error);
+  PetscCall(CheckSolve(A, b, x, max_backward_error, "first", &backward_error));
   PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
   PetscCall(PetscTime(&t2));
   for (PetscInt k = 0; k < nsolve; k++) PetscCall(KSPSolve(ksp, b, x));
@@ -122,9 +122,7 @@ int main(int argc, char **argv)
   PetscCall(PetscTime(&t3));
   /* the last solve's error: a time of a wrong solve would be read as a speed too (the first,
    * untimed, was checked before the timing) */
-  PetscCall(BackwardError(A, b, x, &backward_error));
-  PetscCheck(backward_error <= max_backward_error, PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "the solve's backward error is %.3e, above -max_backward_error %.1e: the factorization is not the matrix's", (double)backward_error,
-             (double)max_backward_error);
+  PetscCall(CheckSolve(A, b, x, max_backward_error, "last", &backward_error));
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
   PetscCall(MatGetSize(A, &n, NULL));
   PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mumps_alone: ranks %d unknowns %" PetscInt_FMT " analysis_and_first_factorization %.4e s factorization %.4e s solve %.4e s backward_error %.1e\n", size, n, t1 - t0, (t2 - t1) / nfac, (t3 - t2) / nsolve,

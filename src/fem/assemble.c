@@ -389,6 +389,24 @@ static PetscBool StructurallyZero(const FsiCell *cell, PetscInt test, PetscInt t
   return (PetscBool)(cell->kind == FSI_REGION_FLUID && test >= FSI_FLUID_XI_SLOT && trial < FSI_FLUID_XI_SLOT);
 }
 
+/* Entry (r, q) of a cell's element matrix as its (row, column) of the matrix, -1 for none. */
+static inline void CellEntry(const FsiCell *cell, PetscInt r, PetscInt q, PetscInt *row, PetscInt *col)
+{
+  const PetscBool zero = StructurallyZero(cell, r, q);
+  *row                 = zero ? -1 : cell->rows[r];
+  *col                 = zero ? -1 : cell->cols[q];
+}
+
+/* A strong row's two entries: its diagonal, and a kinematic row's mesh-displacement column
+ * (-1 for none otherwise). */
+static inline void StrongEntries(const FsiStrongRow *st, PetscInt row[2], PetscInt col[2])
+{
+  const PetscBool kinematic = (PetscBool)(st->kind == FSI_STRONG_KINEMATIC);
+  row[0] = col[0] = st->row;
+  row[1]          = kinematic ? st->row : -1;
+  col[1]          = kinematic ? st->xi_col : -1;
+}
+
 static PetscErrorCode COOIndices(FsiProblem prob, PetscInt *coo_i, PetscInt *coo_j)
 {
   const FsiLayout     L   = prob->layout;
@@ -401,26 +419,15 @@ static PetscErrorCode COOIndices(FsiProblem prob, PetscInt *coo_i, PetscInt *coo
     FsiCellGather(L, &src, c, prob->region_incompressible[prob->mesh->cell_region[c]], &cell);
     const PetscCount off = prob->coo_cell_offset[c];
     for (PetscInt r = 0; r < cell.nslots; r++)
-      for (PetscInt q = 0; q < cell.nslots; q++) {
-        const PetscBool zero             = StructurallyZero(&cell, r, q);
-        coo_i[off + r * cell.nslots + q] = zero ? -1 : cell.rows[r];
-        coo_j[off + r * cell.nslots + q] = zero ? -1 : cell.cols[q];
-      }
+      for (PetscInt q = 0; q < cell.nslots; q++) CellEntry(&cell, r, q, &coo_i[off + r * cell.nslots + q], &coo_j[off + r * cell.nslots + q]);
   }
-  for (PetscInt k = 0; k < L->nstrong; k++) {
-    const FsiStrongRow *st  = &L->strong[k];
-    const PetscCount    off = prob->coo_strong_offset + 2 * k;
-    coo_i[off]              = st->row;
-    coo_j[off]              = st->row;
-    coo_i[off + 1]          = st->kind == FSI_STRONG_KINEMATIC ? st->row : -1;
-    coo_j[off + 1]          = st->kind == FSI_STRONG_KINEMATIC ? st->xi_col : -1;
-  }
+  for (PetscInt k = 0; k < L->nstrong; k++) StrongEntries(&L->strong[k], &coo_i[prob->coo_strong_offset + 2 * k], &coo_j[prob->coo_strong_offset + 2 * k]);
   PetscFunctionReturn(0);
 }
 
 /* The compressed rows of the entry list (ci, cj; a negative index: no entry), N rows (one
  * process: all of them; several: the owned ones, counted from rstart), and each entry's
- * position among them (pos, -1 for none).  The entries are bucketed by row in list order,
+ * position among them (pos, -1 for none; NULL: not wanted).  The entries are bucketed by row in list order,
  * each row's bucket sorted by column, and equal columns merged. */
 static PetscErrorCode BuildRows(PetscInt N, PetscCount n, const PetscInt *ci, const PetscInt *cj, PetscInt **rowptr_out, PetscInt **cols_out, PetscInt *pos, PetscInt *nnz_out)
 {
@@ -438,7 +445,7 @@ static PetscErrorCode BuildRows(PetscInt N, PetscCount n, const PetscInt *ci, co
   PetscCall(PetscMalloc1(start[N] + 1, &order));
   PetscCall(PetscMalloc1(longest + 1, &key));
   for (PetscCount k = 0; k < n; k++) {
-    pos[k] = -1;
+    if (pos) pos[k] = -1;
     if (ci[k] >= 0 && cj[k] >= 0) order[start[ci[k]] + fill[ci[k]]++] = (PetscInt)k;
   }
   PetscCall(PetscMalloc1(N + 1, &rowptr));
@@ -450,7 +457,7 @@ static PetscErrorCode BuildRows(PetscInt N, PetscCount n, const PetscInt *ci, co
     PetscCall(PetscSortIntWithArray(len, key, order + start[r]));
     for (PetscInt m = 0; m < len; m++) {
       if (m == 0 || key[m] != key[m - 1]) cols[nnz++] = key[m];
-      pos[o[m]] = nnz - 1;
+      if (pos) pos[o[m]] = nnz - 1;
     }
   }
   rowptr[N] = nnz;
@@ -463,6 +470,18 @@ static PetscErrorCode BuildRows(PetscInt N, PetscCount n, const PetscInt *ci, co
   PetscFunctionReturn(0);
 }
 
+/* One entry (row, col) kept when the row is this rank's (and the entry is one): counted, and
+ * with fill written at cnt, its row counted from rstart. */
+static inline void KeepOwned(const FsiLayout L, PetscInt row, PetscInt col, PetscBool fill, PetscCount *cnt, PetscInt *ri, PetscInt *rj)
+{
+  if (row < L->rstart || row >= L->rend || col < 0) return;
+  if (fill) {
+    ri[*cnt] = row - L->rstart;
+    rj[*cnt] = col;
+  }
+  (*cnt)++;
+}
+
 /* Several processes: the entries of every cell (whoever owns it) and strong row in the rows
  * this rank owns, rows counted from rstart (ri, rj; n of them; allocated here). */
 static PetscErrorCode OwnedRowEntries(FsiProblem prob, PetscCount *n, PetscInt **ri, PetscInt **rj)
@@ -472,33 +491,26 @@ static PetscErrorCode OwnedRowEntries(FsiProblem prob, PetscCount *n, PetscInt *
   PetscCount          cnt = 0;
 
   PetscFunctionBeginUser;
-  for (int pass = 0; pass < 2; pass++) {
+  *ri = *rj = NULL;
+  for (PetscBool fill = PETSC_FALSE;; fill = PETSC_TRUE) {
     cnt = 0;
     for (PetscInt c = 0; c < prob->mesh->ncells; c++) {
-      FsiCell cell;
+      FsiCell  cell;
+      PetscInt row, col;
       FsiCellGather(L, &src, c, prob->region_incompressible[prob->mesh->cell_region[c]], &cell);
-      for (PetscInt r = 0; r < cell.nslots; r++) {
-        if (cell.rows[r] < L->rstart || cell.rows[r] >= L->rend) continue;
+      for (PetscInt r = 0; r < cell.nslots; r++)
         for (PetscInt q = 0; q < cell.nslots; q++) {
-          if (cell.cols[q] < 0 || StructurallyZero(&cell, r, q)) continue;
-          if (pass) {
-            (*ri)[cnt] = cell.rows[r] - L->rstart;
-            (*rj)[cnt] = cell.cols[q];
-          }
-          cnt++;
+          CellEntry(&cell, r, q, &row, &col);
+          KeepOwned(L, row, col, fill, &cnt, *ri, *rj);
         }
-      }
     }
     for (PetscInt k = 0; k < L->nstrong; k++) {
-      const FsiStrongRow *st = &L->strong[k];
-      if (pass) {
-        (*ri)[cnt] = (*ri)[cnt + 1] = st->row - L->rstart;
-        (*rj)[cnt]                  = st->row;
-        (*rj)[cnt + 1]              = st->kind == FSI_STRONG_KINEMATIC ? st->xi_col : -1;
-      }
-      cnt += 2;
+      PetscInt row[2], col[2];
+      StrongEntries(&L->strong[k], row, col);
+      for (PetscInt e = 0; e < 2; e++) KeepOwned(L, row[e], col[e], fill, &cnt, *ri, *rj);
     }
-    if (!pass) PetscCall(PetscMalloc2(cnt + 1, ri, cnt + 1, rj));
+    if (fill) break;
+    PetscCall(PetscMalloc2(cnt + 1, ri, cnt + 1, rj));
   }
   *n = cnt;
   PetscFunctionReturn(0);
@@ -511,17 +523,15 @@ static PetscErrorCode CreateMatrixSeveral(FsiProblem prob, const PetscInt *ci, c
   const FsiLayout L    = prob->layout;
   const PetscInt  nown = L->rend - L->rstart;
   PetscCount      n    = 0;
-  PetscInt       *ri, *rj, *pos, *rowptr, *cols, nnz, cstart, cend, nd, no, ncols_o, nremote = 0;
+  PetscInt       *ri, *rj, *rowptr, *cols, nnz, cstart, cend, nd, no, ncols_o, nremote = 0;
   const PetscInt *di, *dj, *oi, *oj, *garray;
   PetscBool       done;
   Mat             Ad, Ao;
 
   PetscFunctionBeginUser;
   PetscCall(OwnedRowEntries(prob, &n, &ri, &rj));
-  PetscCall(PetscMalloc1(n + 1, &pos)); /* BuildRows's positions: of no use here */
-  PetscCall(BuildRows(nown, n, ri, rj, &rowptr, &cols, pos, &nnz));
+  PetscCall(BuildRows(nown, n, ri, rj, &rowptr, &cols, NULL, &nnz));
   PetscCall(PetscFree2(ri, rj));
-  PetscCall(PetscFree(pos));
   PetscCall(MatMPIAIJSetPreallocationCSR(J, rowptr, cols, NULL)); /* assembled, values zero */
   PetscCall(PetscFree(rowptr));
   PetscCall(PetscFree(cols));
