@@ -65,3 +65,11 @@ test('output_dir', python, args : [files('test_output_dir.py'), stenofsi_exe, me
 if not sanitized
   test('valgrind_leaks', python, args : [files('test_valgrind.py'), stenofsi_exe, meson.project_source_root(), meson.current_build_dir()], suite : 'integration', env : test_env, timeout : 900, depends : stenofsi_exe)
 endif
+
+# the block solver's pieces for several ranks (row_block.h, component_pc.h) against PETSc's own
+test_parallel_blocks = executable('test_parallel_blocks', 'test_parallel_blocks.c', dependencies : stenofsi_dep)
+test('parallel_blocks', test_parallel_blocks, suite : 'unit', env : test_env)
+mpiexec = find_program('mpiexec', required : false)
+if mpiexec.found()
+  test('parallel_blocks_2ranks', mpiexec, args : ['-n', '2', test_parallel_blocks], suite : 'unit', env : test_env, is_parallel : false)
+endif
