@@ -3,9 +3,11 @@
 the same series: Newton iterations equal, probe values and forces to 1e-8 relative.  With
 the block solver also the same number of FGMRES iterations in all (-newton_ksp_monitor's
 lines numbered 1 and up; at least one): its blocks are solved exactly on either (on 2 ranks
-its SPD mesh block by PCREDUNDANT), so a block solved otherwise on 2 ranks shows as more
-iterations; and on 2 ranks the mesh block's own factorization options, which its redundant
-solve would not read, are a one-line error before anything is written.
+its SPD mesh block one component a rank), so a block solved otherwise on 2 ranks shows as more
+iterations (on 2 ranks the mesh block is solved one component a rank, component_pc.h; with
+its whole-block options, -newton_fieldsplit_mesh_redundant_*, every rank solves it whole,
+with the same iterations); and on 2 ranks the mesh block's own factorization options, which
+its solve by component would not read, are a one-line error before anything is written.
 usage: test_mpi.py STENOFSI CASE_DIR WORK_DIR [case.opts] [extra options...]"""
 import csv
 import os
@@ -50,11 +52,19 @@ if block:
     good = krylov[1] == krylov[2] and krylov[1] > 0
     failures += 0 if good else 1
     print('%-4s FGMRES iterations: %d on 1 rank, %d on 2' % ('ok' if good else 'FAIL', krylov[1], krylov[2]))
+    out = os.path.join(work, 'mpi_%s_redundant' % case.split('.')[0])
+    shutil.rmtree(out, ignore_errors=True)
+    r = subprocess.run([mpiexec, '-n', '2', exe, os.path.join(case_dir, case), '-output_dir', out, '-output_every', '0', '-quiet', '-newton_ksp_monitor', '-newton_fieldsplit_mesh_redundant_pc_factor_mat_ordering_type', 'nd'] + extra, capture_output=True, text=True, env=env)
+    its = len(re.findall(r'^\s*[1-9][0-9]* KSP Residual norm', r.stdout, re.M))
+    good = r.returncode == 0 and its == krylov[1]
+    failures += 0 if good else 1
+    print('%-4s 2 ranks, the mesh block whole on every rank (-newton_fieldsplit_mesh_redundant_*): exit %d, FGMRES iterations %d (1 rank %d)' % ('ok' if good else 'FAIL', r.returncode, its, krylov[1]))
+    shutil.rmtree(out, ignore_errors=True)
     out = os.path.join(work, 'mpi_%s_bad_option' % case.split('.')[0])
     shutil.rmtree(out, ignore_errors=True)
     r = subprocess.run([mpiexec, '-n', '2', exe, os.path.join(case_dir, case), '-output_dir', out, '-quiet', '-newton_fieldsplit_mesh_pc_factor_mat_ordering_type', 'nd'] + extra, capture_output=True, text=True, env=env)
     lines = [l for l in r.stderr.splitlines() if l.startswith('stenofsi: error:')]
-    good = r.returncode != 0 and len(lines) == 1 and 'redundant_pc_factor_mat_ordering_type' in lines[0] and not os.path.exists(out)
+    good = r.returncode != 0 and len(lines) == 1 and 'component_pc_factor_mat_ordering_type' in lines[0] and not os.path.exists(out)
     failures += 0 if good else 1
     print('%-4s 2 ranks, -newton_fieldsplit_mesh_pc_factor_mat_ordering_type: exit %d, nothing written, one error line: %s' % ('ok' if good else 'FAIL', r.returncode, lines[0] if lines else r.stderr.strip()[-200:]))
 ok = worst <= 1e-8 and len(series[1]) == len(series[2])

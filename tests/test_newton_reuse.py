@@ -129,8 +129,8 @@ def softer(factor):
 # factorization kept through the contraction refreshes.  Counted from -log_view: the numeric
 # LUs (MatLUFactorNum: the flow's at every refresh, the wall's when it is factored; the mesh
 # block is PETSc's Cholesky) and the submatrix extractions (MatCreateSubMats: the mesh block
-# once; per refresh the flow block, the wall block unless kept, and the split's three row
-# blocks).
+# once; per refresh the flow block and the wall block unless kept; the split's three row
+# blocks are copies of the Jacobian's rows, include/stenofsi/row_block.h, not extractions).
 BLOCK = ['-newton_linear_solver', 'block', '-block_wall', 'separate', '-log_view']
 s_lag, rows_lag = run('lag', BLOCK)
 lu_lag, sub_lag, chol = log_count(last_stdout, 'MatLUFactorNum'), log_count(last_stdout, 'MatCreateSubMats'), log_count(last_stdout, 'MatCholFctrNum')
@@ -139,7 +139,7 @@ lu_nolag, sub_nolag = log_count(last_stdout, 'MatLUFactorNum'), log_count(last_s
 F_lag, F_nolag = s_lag['factorizations'], s_nolag['factorizations']
 wall_lus = lu_lag - F_lag
 check('the mesh block (the linear extension\'s: constant) is extracted once and factored once, by Cholesky; the wall block extracted only when it is factored',
-      chol == 1 and sub_nolag == 1 + 5 * F_nolag and sub_lag == 1 + 4 * F_lag + wall_lus,
+      chol == 1 and sub_nolag == 1 + 2 * F_nolag and sub_lag == 1 + F_lag + wall_lus,
       'Cholesky %d; extractions %d for %d refreshes without the lag, %d for %d with it (%d wall LUs)' % (chol, sub_nolag, F_nolag, sub_lag, F_lag, wall_lus))
 worst, where = largest_difference(rows_lag, rows_ex)
 by_lag = s_lag['factorizations_by']

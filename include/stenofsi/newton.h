@@ -114,6 +114,14 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, PetscInt nblocks, const char
  * sweep is judged on fresh blocks. */
 #define FSI_NEWTON_MERGE_ITS 10
 PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton newton, PetscBool merge);
+/* The SPD last block's components, which it does not couple (a vector Laplacian: the mesh
+ * extension's stiffness): comp[i] in 0..ncomp is that of its i-th unknown on this rank (the
+ * order of FsiNewtonSetBlocks's is[last]).  On as many ranks as components each rank then
+ * factors and solves one component (include/stenofsi/component_pc.h) instead of every rank
+ * the whole block; -newton_fieldsplit_<last>_pc_type redundant, or options of the form
+ * -newton_fieldsplit_<last>_redundant_*, keep the whole-block solve.  After
+ * FsiNewtonSetBlocks, which forgets them. */
+PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton newton, PetscInt ncomp, PetscInt nlocal, const PetscInt comp[]);
 /* A block other than the last whose factorization is lagged: kept through the refreshes that
  * the Newton's progress asks for (a contraction, an age), since the sweep only approximates
  * the Jacobian anyway and FGMRES corrects it.  It is factored again at any other refresh
@@ -124,6 +132,14 @@ PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton newton, PetscBool merge);
  * not refactor, by the Newton driver itself; counted as a retry).  For
  * a block that hardly changes (the monolithic scheme's wall at the paper's stiffness). */
 PetscErrorCode FsiNewtonSetBlockLag(FsiNewton newton, const char *name, PetscBool lag);
+/* A block that MUMPS factors as well without its iterative scaling, which it computes again
+ * at every factorization: a block of rows of one kind, such as the monolithic scheme's flow
+ * block (velocity and pressure), not one with the solid's rows, whose factorization needs it.
+ * On one rank MUMPS scales it by its rows' and columns' norms (ICNTL(8) = 4); on more it does
+ * not scale it (ICNTL(8) = 0: the only other choice MUMPS has for a distributed matrix) and
+ * orders it by AMD (ICNTL(7) = 0).  The user's -newton_fieldsplit_<name>_mat_mumps_icntl_8
+ * and _7 take precedence; a merge (above) ends it for the merged block. */
+PetscErrorCode FsiNewtonSetBlockWellScaled(FsiNewton newton, const char *name, PetscBool well_scaled);
 /* The Jacobian's key: a factorization made under another key is not reused (the time
  * scheme's shift: a step of another size, a scheme's start-up step). */
 PetscErrorCode FsiNewtonSetJacobianKey(FsiNewton newton, PetscReal key);

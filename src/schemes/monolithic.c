@@ -91,10 +91,25 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
     PetscCall(ISDestroy(&not_flow));
     is[nblocks - 1] = mesh;
     PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
+    if (FsiAleIsLinear(&prob->ale)) { /* the extension alpha grad xi : grad eta couples no two components */
+      const FsiLayout L = prob->layout;
+      const PetscInt *idx;
+      PetscInt        n, *comp;
+      PetscCall(ISGetLocalSize(mesh, &n));
+      PetscCall(ISGetIndices(mesh, &idx));
+      PetscCall(PetscMalloc1(n, &comp));
+      for (PetscInt i = 0; i < n; i++) comp[i] = idx[i] - L->dof[FSI_FIELD_XI][L->owned_node[idx[i] - L->rstart]];
+      PetscCall(ISRestoreIndices(mesh, &idx));
+      PetscCall(FsiNewtonSetBlockComponents(m->newton, FSI_DIM, n, comp));
+      PetscCall(PetscFree(comp));
+    }
     /* the wall apart is a bet on weak coupling: lost, the wall joins the flow */
     if (separate) {
       PetscCall(FsiNewtonSetBlockMerge(m->newton, PETSC_TRUE));
       PetscCall(FsiNewtonSetBlockLag(m->newton, "wall", wall_lag));
+      /* the flow block (velocity and pressure) needs none of MUMPS's iterative scaling,
+       * which the solid's rows do (docs/performance.md, section 4, MPI) */
+      PetscCall(FsiNewtonSetBlockWellScaled(m->newton, "flow", PETSC_TRUE));
     }
     for (PetscInt b = 0; b < nblocks; b++) PetscCall(ISDestroy(&is[b]));
   }

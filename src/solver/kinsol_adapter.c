@@ -45,8 +45,10 @@
  * matrix (ops->zero) before every Jacobian call; KINSetNoInitSetup(FALSE) makes the call's
  * step use a fresh Jacobian, TRUE the last factorization; every call resets its counters
  * (KINSolInit), so the KINGetNum* values are the call's own. */
+#include <stenofsi/component_pc.h>
 #include <stenofsi/newton.h>
 #include <stenofsi/ordering.h>
+#include <stenofsi/row_block.h>
 #include <stenofsi/params.h>
 
 #include <kinsol/kinsol.h>
@@ -83,20 +85,26 @@ struct _n_FsiNewton {
   IS                     block_is[FSI_NEWTON_MAX_BLOCKS];
   Mat                    block_held;        /* block, not spd_last: the last block's matrix of its held factorization */
   Mat                    block_constant;    /* block, spd_last: the last block, extracted once and handed to the split */
+  PetscInt               block_ncomp;       /* block, spd_last: the last block's uncoupled components (FsiNewtonSetBlockComponents), 0: not given */
+  PetscInt               block_ncomp_local; /* its unknowns on this rank */
+  PetscInt              *block_comp;        /* [block_ncomp_local] the component of each */
+  PetscBool              component_solve;   /* block, spd_last, more than one rank: solved one component a rank (FsiPCSetComponentSolve) */
+  PetscBool              spd_solve_chosen;  /* component_solve is decided (ChooseSpdSolve, once: a reset split keeps it) */
   PetscBool              constant_factored; /* block, spd_last: its factorization is held */
   PetscObjectState       block_nzstate;     /* block: the Jacobian's nonzero pattern the composed blocks were made for */
   PetscReal              block_rtol;
   PetscBool              blocks_configured;
-  PetscBool              block_spd;                           /* block: the last block is SPD (Cholesky) */
-  PetscBool              block_merge;                         /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
-  PetscBool              merge_pending;                       /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
-  PetscBool              block_lagged[FSI_NEWTON_MAX_BLOCKS]; /* block: its factorization is kept through refreshes (FsiNewtonSetBlockLag) */
-  PetscBool              lag_in_use;                          /* block: the held sweep uses a lagged block's older factorization (ComposeBlocks) */
-  PetscBool              lag_stale;                           /* block: that made a solve slow or fail: the next factorization refreshes it */
-  PetscInt               lag_its_ref;                         /* block: FGMRES iterations of the first solve after the lagged blocks' factorization (-1: none yet) */
-  FsiNewtonRefreshReason pending_why;                         /* the reason of the next factorization (Iterate) */
-  PetscBool              linear_failed;                       /* block: a linear solve of this Newton solve failed */
-  char                   failed_block[48];                    /* block: "the <name> block of " the failed factorization, or "" */
+  PetscBool              block_spd;                                /* block: the last block is SPD (Cholesky) */
+  PetscBool              block_merge;                              /* block: merge the first two blocks when the sweep fails them (FsiNewtonSetBlockMerge) */
+  PetscBool              merge_pending;                            /* block: a solve needed more than FSI_NEWTON_MERGE_ITS FGMRES iterations */
+  PetscBool              block_lagged[FSI_NEWTON_MAX_BLOCKS];      /* block: its factorization is kept through refreshes (FsiNewtonSetBlockLag) */
+  PetscBool              block_well_scaled[FSI_NEWTON_MAX_BLOCKS]; /* block: MUMPS factors it without its iterative scaling (FsiNewtonSetBlockWellScaled) */
+  PetscBool              lag_in_use;                               /* block: the held sweep uses a lagged block's older factorization (ComposeBlocks) */
+  PetscBool              lag_stale;                                /* block: that made a solve slow or fail: the next factorization refreshes it */
+  PetscInt               lag_its_ref;                              /* block: FGMRES iterations of the first solve after the lagged blocks' factorization (-1: none yet) */
+  FsiNewtonRefreshReason pending_why;                              /* the reason of the next factorization (Iterate) */
+  PetscBool              linear_failed;                            /* block: a linear solve of this Newton solve failed */
+  char                   failed_block[48];                         /* block: "the <name> block of " the failed factorization, or "" */
   PetscInt               gmres_maxl;
   PetscReal              gmres_eta;
   Vec                    u_work, F_work, F_cur, u_prev, mag;
@@ -223,6 +231,42 @@ static PetscErrorCode SetOutOfCore(FsiNewton nt, PC pc)
   PetscFunctionReturn(0);
 }
 
+/* A block of FsiNewtonSetBlockWellScaled, factored by MUMPS, without MUMPS's iterative
+ * scaling, which MUMPS computes anew at every factorization and which does not scale with the
+ * ranks (the paper case's flow block at -mesh_size_factor 0.5: 15-20 % of a factorization on
+ * two ranks; docs/performance.md, section 4, MPI).  On one rank its rows and columns are
+ * scaled by their norms (ICNTL(8) = 4); on more, where MUMPS offers a distributed matrix only
+ * its iterative scalings (it takes 4 as 0: -mat_mumps_icntl_4 2 prints it), it is not scaled
+ * (ICNTL(8) = 0) and is ordered by AMD (ICNTL(7) = 0), whose elimination tree MUMPS maps onto
+ * two ranks better than PORD's (the same block's solves 8.4-8.7 against 11-12 ms, its analysis
+ * 0.17 against 0.35 s; on one rank PORD's is the faster factor to solve with).  The user's
+ * -<block prefix>mat_mumps_icntl_8 and _7 take precedence. */
+static PetscErrorCode SetWellScaledFactorization(FsiNewton nt, PetscInt b, PC pc)
+{
+  PetscBool     lu, mumps, given;
+  const char   *prefix;
+  MatSolverType type;
+  Mat           F;
+  PetscMPIInt   size;
+
+  PetscFunctionBeginUser;
+  if (!nt->block_well_scaled[b]) PetscFunctionReturn(0);
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCLU, &lu));
+  if (!lu) PetscFunctionReturn(0); /* another preconditioner from the options */
+  PetscCall(PCFactorGetMatSolverType(pc, &type));
+  PetscCall(PetscStrcmp(type, MATSOLVERMUMPS, &mumps));
+  if (!mumps) PetscFunctionReturn(0);
+  PetscCall(PCFactorSetUpMatSolverType(pc));
+  PetscCall(PCFactorGetMatrix(pc, &F));
+  PetscCall(PCGetOptionsPrefix(pc, &prefix));
+  PetscCallMPI(MPI_Comm_size(nt->comm, &size));
+  PetscCall(PetscOptionsHasName(NULL, prefix, "-mat_mumps_icntl_8", &given));
+  if (!given) PetscCall(MatMumpsSetIcntl(F, 8, size > 1 ? 0 : 4));
+  PetscCall(PetscOptionsHasName(NULL, prefix, "-mat_mumps_icntl_7", &given));
+  if (size > 1 && !given) PetscCall(MatMumpsSetIcntl(F, 7, 0));
+  PetscFunctionReturn(0);
+}
+
 /* This rank's reason why a block's factorization failed: a redundant block's (more than one
  * rank, the SPD block) is its inner factorization's, which PETSc 3.18's PCREDUNDANT does not
  * pass up. */
@@ -264,27 +308,40 @@ static PetscErrorCode FirstUnreadOption(PetscInt nfamilies, const char *const fa
   PetscFunctionReturn(0);
 }
 
-/* On more than one rank the SPD block is solved whole on every rank (PCREDUNDANT, FactorBlocks)
- * by its inner PC, whose options are -<name>_fieldsplit_<block>_redundant_*: the block's own
- * factorization options, which on one rank reach its Cholesky, would be read by nothing, unless
- * -<name>_fieldsplit_<block>_pc_type chooses another preconditioner.  Checked with the
- * options, before the run writes anything. */
-static PetscErrorCode CheckRedundantOptions(FsiNewton nt)
+/* On more than one rank the SPD block is not factored by its own PC (FactorBlocks): with its
+ * components given (FsiNewtonSetBlockComponents) and one rank a component, each rank solves
+ * one of them (FsiPCSetComponentSolve), whose options are -<name>_fieldsplit_<block>_component_*;
+ * otherwise, or with -<name>_fieldsplit_<block>_redundant_* options or
+ * -<name>_fieldsplit_<block>_pc_type redundant, every rank solves it whole (PCREDUNDANT), its
+ * options -<name>_fieldsplit_<block>_redundant_*.  The block's own factorization options, which
+ * on one rank reach its Cholesky, would then be read by nothing, unless
+ * -<name>_fieldsplit_<block>_pc_type chooses another preconditioner.  Decided and checked with
+ * the options, before the run writes anything, once: a split made again keeps the choice. */
+static PetscErrorCode ChooseSpdSolve(FsiNewton nt)
 {
   PetscMPIInt size;
   PetscBool   pc_type;
   PetscInt    family;
-  char        prefix[96], families[2][128], bad[256];
+  char        prefix[96], families[2][128], bad[256], redundant[128];
 
   PetscFunctionBeginUser;
+  if (nt->spd_solve_chosen) PetscFunctionReturn(0); /* the options it read are no longer unread */
+  nt->spd_solve_chosen = PETSC_TRUE;
+  nt->component_solve  = PETSC_FALSE;
   PetscCallMPI(MPI_Comm_size(nt->comm, &size));
   if (!nt->block_spd || size == 1) PetscFunctionReturn(0);
   PetscCall(PetscSNPrintf(prefix, sizeof prefix, "%s_fieldsplit_%s_", nt->name, nt->block_name[nt->nblocks - 1]));
   PetscCall(PetscOptionsHasName(NULL, prefix, "-pc_type", &pc_type));
   if (pc_type) PetscFunctionReturn(0);
+  PetscCall(PetscSNPrintf(redundant, sizeof redundant, "%sredundant_", prefix));
+  PetscCall(FirstUnreadOption(1, (const char *const[]){redundant}, bad, sizeof bad, &family));
+  nt->component_solve = (PetscBool)(nt->block_ncomp == size && !bad[0]);
   PetscCall(PetscSNPrintf(families[0], sizeof families[0], "%spc_factor_", prefix));
   PetscCall(PetscSNPrintf(families[1], sizeof families[1], "%smat_mumps_", prefix));
   PetscCall(FirstUnreadOption(2, (const char *const[]){families[0], families[1]}, bad, sizeof bad, &family));
+  PetscCheck(!bad[0] || !nt->component_solve, nt->comm, PETSC_ERR_USER_INPUT,
+             "-%s does not reach the %s block's factorization on %d ranks, where each rank solves one of its components (PETSc's Cholesky): give it as -%scomponent_%s, or as -%sredundant_%s for every rank's whole solve", bad,
+             nt->block_name[nt->nblocks - 1], (int)size, prefix, bad + strlen(prefix), prefix, bad + strlen(prefix));
   PetscCheck(!bad[0], nt->comm, PETSC_ERR_USER_INPUT,
              "-%s does not reach the %s block's factorization on more than one rank, where every rank solves the block alone (PCREDUNDANT, PETSc's Cholesky): give it as -%sredundant_%s, or choose MUMPS's parallel Cholesky with -%spc_type cholesky",
              bad, nt->block_name[nt->nblocks - 1], prefix, bad + strlen(prefix), prefix);
@@ -342,21 +399,28 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
        * (METIS nested dissection): its triangular solves take a quarter of MUMPS's on the
        * paper case's mesh block (0.86 against 3.3 ms; docs/performance.md, section 1.1),
        * and the block is solved at every Newton iteration but factored once.  PETSc's own
-       * factorization is sequential, so on more ranks every rank holds the whole block and
-       * its factor (PCREDUNDANT) and solves it alone: a gather and a scatter of the block's
-       * vector a solve instead of MUMPS's parallel triangular solves (two ranks, the paper
-       * case at -mesh_size_factor 0.5: 4.5 against 12.3 ms a solve; docs/performance.md,
-       * section 4, MPI). */
+       * factorization is sequential, so on more ranks each rank factors and solves one
+       * component of a block that does not couple them (a vector Laplacian: the mesh block),
+       * on as many ranks as it has components (FsiPCSetComponentSolve); otherwise every rank
+       * holds the whole block and its factor (PCREDUNDANT) and solves it alone: a gather and
+       * a scatter of the block's vector a solve instead of MUMPS's parallel triangular
+       * solves (two ranks, the paper case at -mesh_size_factor 0.5: 4.5 against 12.3 ms a
+       * solve; one component a rank, 2.0 ms; docs/performance.md, section 4, MPI). */
       PC pcf = pcb;
-      if (spd && size > 1) {
+      if (spd && size > 1 && nt->component_solve) { /* one component a rank (ChooseSpdSolve) */
+        PetscCall(FsiPCSetComponentSolve(pcb, nt->block_ncomp, nt->block_ncomp_local, nt->block_comp));
+        pcf = NULL;
+      } else if (spd && size > 1) {
         KSP inner;
         PetscCall(PCSetType(pcb, PCREDUNDANT)); /* one copy a rank: -<block prefix>redundant_* for its options */
         PetscCall(PCRedundantGetKSP(pcb, &inner));
         PetscCall(KSPGetPC(inner, &pcf));
       }
-      PetscCall(PCSetType(pcf, spd ? PCCHOLESKY : PCLU));
-      PetscCall(PCFactorSetMatSolverType(pcf, spd ? MATSOLVERPETSC : MATSOLVERMUMPS));
-      if (spd) PetscCall(PCFactorSetMatOrderingType(pcf, FSI_ORDERING_METISND_PETSC));
+      if (pcf) {
+        PetscCall(PCSetType(pcf, spd ? PCCHOLESKY : PCLU));
+        PetscCall(PCFactorSetMatSolverType(pcf, spd ? MATSOLVERPETSC : MATSOLVERMUMPS));
+        if (spd) PetscCall(PCFactorSetMatOrderingType(pcf, FSI_ORDERING_METISND_PETSC));
+      }
       PetscCall(KSPSetFromOptions(sub[b]));
     }
     nt->blocks_configured = PETSC_TRUE;
@@ -372,6 +436,7 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
     if (b != last && nt->block_lagged[b] && nt->lag_in_use) same = PETSC_TRUE;
     PetscCall(PCSetReusePreconditioner(pcb, same));
     PetscCall(SetOutOfCore(nt, pcb));
+    PetscCall(SetWellScaledFactorization(nt, b, pcb));
     PetscCall(KSPSetUp(sub[b]));
     PetscCall(BlockFailedReason(pcb, reason));
     PetscCall(WorstReason(nt->comm, reason)); /* every rank stops at the same block: the next one's factorization is collective */
@@ -403,6 +468,7 @@ static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
   /* a composed block survives only a re-extraction from the same matrix with the same
    * pattern (PCFIELDSPLIT drops its blocks on a new pattern and does not make composed ones
    * again): the Jacobian's is fixed at creation */
+  PetscCall(FsiMatSetRowBlockExtraction(M)); /* the sweep's rows of each block, copied (include/stenofsi/row_block.h) */
   PetscBool lagged = PETSC_FALSE;
   for (PetscInt b = 0; b < last; b++) lagged = (PetscBool)(lagged || nt->block_lagged[b]);
   if (nt->block_spd || lagged) {
@@ -461,7 +527,7 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
       SETERRQ(nt->comm, PETSC_ERR_USER_INPUT, "-%s does not reach -%s_linear_solver block's factorizations: give it to a block (%s), or choose -%s_linear_solver direct", bad, nt->name, alternatives, nt->name);
     }
   }
-  PetscCall(CheckRedundantOptions(nt));
+  PetscCall(ChooseSpdSolve(nt));
   PetscCall(KSPSetType(nt->ksp, KSPFGMRES));
   PetscCall(KSPSetTolerances(nt->ksp, nt->block_rtol, 0.0, PETSC_DEFAULT, 50));
   PetscCall(KSPGetPC(nt->ksp, &pc));
@@ -515,14 +581,17 @@ static PetscErrorCode MergeFirstBlocks(FsiNewton nt, const char *why)
   PetscCall(ISDestroy(&nt->block_is[1]));
   nt->block_is[0] = merged;
   PetscCall(PetscStrncpy(nt->block_name[0], name, sizeof nt->block_name[0]));
-  nt->block_lagged[0] = PETSC_FALSE; /* the merged block holds the coupling: factored at every refresh */
+  nt->block_lagged[0]      = PETSC_FALSE; /* the merged block holds the coupling: factored at every refresh */
+  nt->block_well_scaled[0] = PETSC_FALSE; /* and the second block's rows, which may need the iterative scaling */
   for (PetscInt b = 1; b + 1 < nt->nblocks; b++) {
-    nt->block_is[b]     = nt->block_is[b + 1];
-    nt->block_lagged[b] = nt->block_lagged[b + 1];
+    nt->block_is[b]          = nt->block_is[b + 1];
+    nt->block_lagged[b]      = nt->block_lagged[b + 1];
+    nt->block_well_scaled[b] = nt->block_well_scaled[b + 1];
     PetscCall(PetscStrncpy(nt->block_name[b], nt->block_name[b + 1], sizeof nt->block_name[b]));
   }
-  nt->block_is[--nt->nblocks]   = NULL;
-  nt->block_lagged[nt->nblocks] = PETSC_FALSE;
+  nt->block_is[--nt->nblocks]        = NULL;
+  nt->block_lagged[nt->nblocks]      = PETSC_FALSE;
+  nt->block_well_scaled[nt->nblocks] = PETSC_FALSE;
   nt->block_merge = nt->merge_pending = nt->held = PETSC_FALSE;
   PetscCall(ResetSplit(nt));
   PetscFunctionReturn(0);
@@ -964,7 +1033,11 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscCheck(nblocks >= 2 && nblocks <= FSI_NEWTON_MAX_BLOCKS, nt->comm, PETSC_ERR_ARG_OUTOFRANGE, "the block solver takes 2 to %d blocks, not %" PetscInt_FMT, FSI_NEWTON_MAX_BLOCKS, nblocks);
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   PetscCall(MatDestroy(&nt->block_constant));
+  PetscCall(PetscFree(nt->block_comp));
+  nt->block_ncomp = nt->block_ncomp_local = 0;
+  nt->spd_solve_chosen                    = PETSC_FALSE;
   PetscCall(PetscArrayzero(nt->block_lagged, FSI_NEWTON_MAX_BLOCKS));
+  PetscCall(PetscArrayzero(nt->block_well_scaled, FSI_NEWTON_MAX_BLOCKS));
   nt->constant_factored = PETSC_FALSE;
   nt->nblocks           = nblocks;
   nt->block_spd         = spd_last;
@@ -976,6 +1049,23 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton nt, PetscInt ncomp, PetscInt nlocal, const PetscInt comp[])
+{
+  PetscInt n;
+
+  PetscFunctionBeginUser;
+  PetscCheck(nt->nblocks >= 2 && nt->block_spd, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "components are given for an SPD last block (FsiNewtonSetBlocks with spd_last first)");
+  PetscCall(ISGetLocalSize(nt->block_is[nt->nblocks - 1], &n));
+  PetscCheck(nlocal == n, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "%" PetscInt_FMT " components for the %s block's %" PetscInt_FMT " unknowns here", nlocal, nt->block_name[nt->nblocks - 1], n);
+  PetscCall(PetscFree(nt->block_comp));
+  PetscCall(PetscMalloc1(nlocal, &nt->block_comp));
+  PetscCall(PetscArraycpy(nt->block_comp, comp, nlocal));
+  nt->block_ncomp       = ncomp;
+  nt->block_ncomp_local = nlocal;
+  nt->spd_solve_chosen  = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton nt, PetscBool merge)
 {
   PetscFunctionBeginUser;
@@ -984,19 +1074,39 @@ PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton nt, PetscBool merge)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiNewtonSetBlockLag(FsiNewton nt, const char *name, PetscBool lag)
+/* The index of the block called name (FsiNewtonSetBlocks), an error if there is none. */
+static PetscErrorCode FindBlock(FsiNewton nt, const char *name, PetscInt *b)
 {
-  PetscInt  b     = 0;
   PetscBool match = PETSC_FALSE;
 
   PetscFunctionBeginUser;
-  for (; b < nt->nblocks; b++) {
-    PetscCall(PetscStrcmp(nt->block_name[b], name, &match));
+  for (*b = 0; *b < nt->nblocks; (*b)++) {
+    PetscCall(PetscStrcmp(nt->block_name[*b], name, &match));
     if (match) break;
   }
   PetscCheck(match, nt->comm, PETSC_ERR_ARG_WRONG, "the block solver has no block named %s (FsiNewtonSetBlocks first)", name);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSetBlockLag(FsiNewton nt, const char *name, PetscBool lag)
+{
+  PetscInt b;
+
+  PetscFunctionBeginUser;
+  PetscCall(FindBlock(nt, name, &b));
   PetscCheck(b + 1 < nt->nblocks, nt->comm, PETSC_ERR_ARG_WRONG, "the last block (%s) is factored again only when it changes: it cannot be lagged", name);
   nt->block_lagged[b] = lag;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FsiNewtonSetBlockWellScaled(FsiNewton nt, const char *name, PetscBool well_scaled)
+{
+  PetscInt b;
+
+  PetscFunctionBeginUser;
+  PetscCall(FindBlock(nt, name, &b));
+  PetscCheck(!(b + 1 == nt->nblocks && nt->block_spd), nt->comm, PETSC_ERR_ARG_WRONG, "the last block (%s) is SPD and factored by Cholesky, not MUMPS's LU: it has no MUMPS scaling", name);
+  nt->block_well_scaled[b] = well_scaled;
   PetscFunctionReturn(0);
 }
 
@@ -1369,6 +1479,7 @@ PetscErrorCode FsiNewtonDestroy(FsiNewton *newton)
   if (nt->LS_gmres) SUNLinSolFree(nt->LS_gmres);
   PetscCall(MatDestroy(&nt->P));
   PetscCall(MatDestroy(&nt->block_held));
+  PetscCall(PetscFree(nt->block_comp));
   PetscCall(MatDestroy(&nt->block_constant));
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   SUNMatDestroy(nt->A);
