@@ -34,15 +34,17 @@ static PetscErrorCode IsRowBlock(Mat A, IS isrow, IS iscol, PetscBool *rows_only
   PetscFunctionReturn(0);
 }
 
-/* The CSR of rows[0..nrows) (local row numbers) of A's diagonal part Ad and off-diagonal part
- * Ao (NULL on one rank; garray its columns' global numbers), with global column numbers,
- * sorted in each row (as MatMPIAIJSetPreallocationCSR wants them): Ao's columns below this
- * rank's, Ad's, Ao's above. */
-static PetscErrorCode RowsCSR(Mat Ad, Mat Ao, const PetscInt *garray, PetscInt cstart, PetscInt nrows, const PetscInt rows[], PetscInt **bi, PetscInt **bj, PetscScalar **bv)
+/* B (sized and typed, A's column layout) made of rows[0..nrows) (local row numbers) of A's
+ * diagonal part Ad and off-diagonal part Ao (NULL on one rank; garray its columns' global
+ * numbers): preallocated with those rows' lengths, then each row inserted with its global
+ * columns in increasing order (Ao's below this rank's, Ad's, Ao's above), so that no copy of
+ * all the rows is held beside B. */
+static PetscErrorCode MakeRows(Mat Ad, Mat Ao, const PetscInt *garray, PetscInt cstart, PetscInt nrows, const PetscInt rows[], Mat B)
 {
   const PetscInt    *ai, *aj, *oi = NULL, *oj = NULL;
   const PetscScalar *av, *ov = NULL;
-  PetscInt           n;
+  PetscInt           n, *dnz, *onz, longest = 0, brow0, *cols;
+  PetscScalar       *vals;
   PetscBool          done;
 
   PetscFunctionBeginUser;
@@ -54,24 +56,35 @@ static PetscErrorCode RowsCSR(Mat Ad, Mat Ao, const PetscInt *garray, PetscInt c
     PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "the matrix's off-diagonal part gives no row structure");
     PetscCall(MatSeqAIJGetArrayRead(Ao, &ov));
   }
-  PetscInt nnz = 0;
-  for (PetscInt k = 0; k < nrows; k++) nnz += ai[rows[k] + 1] - ai[rows[k]] + (Ao ? oi[rows[k] + 1] - oi[rows[k]] : 0);
-  PetscCall(PetscMalloc3(nrows + 1, bi, nnz, bj, nnz, bv));
-  (*bi)[0] = 0;
-  for (PetscInt k = 0, e = 0; k < nrows; k++) {
-    const PetscInt r = rows[k];
-    PetscInt       p = Ao ? oi[r] : 0;
-    for (; Ao && p < oi[r + 1] && garray[oj[p]] < cstart; p++, e++) (*bj)[e] = garray[oj[p]], (*bv)[e] = ov[p];
-    for (PetscInt q = ai[r]; q < ai[r + 1]; q++, e++) (*bj)[e] = aj[q] + cstart, (*bv)[e] = av[q];
-    for (; Ao && p < oi[r + 1]; p++, e++) (*bj)[e] = garray[oj[p]], (*bv)[e] = ov[p];
-    (*bi)[k + 1] = e;
+  PetscCall(PetscMalloc2(nrows, &dnz, nrows, &onz));
+  for (PetscInt k = 0; k < nrows; k++) {
+    dnz[k]  = ai[rows[k] + 1] - ai[rows[k]];
+    onz[k]  = Ao ? oi[rows[k] + 1] - oi[rows[k]] : 0;
+    longest = PetscMax(longest, dnz[k] + onz[k]);
   }
+  if (Ao) PetscCall(MatMPIAIJSetPreallocation(B, 0, dnz, 0, onz));
+  else PetscCall(MatSeqAIJSetPreallocation(B, 0, dnz));
+  PetscCall(MatSetOption(B, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE)); /* every row is this rank's */
+  PetscCall(PetscFree2(dnz, onz));
+  PetscCall(MatGetOwnershipRange(B, &brow0, NULL));
+  PetscCall(PetscMalloc2(longest, &cols, longest, &vals));
+  for (PetscInt k = 0; k < nrows; k++) {
+    const PetscInt r = rows[k];
+    PetscInt       p = Ao ? oi[r] : 0, e = 0, row = brow0 + k;
+    for (; Ao && p < oi[r + 1] && garray[oj[p]] < cstart; p++, e++) cols[e] = garray[oj[p]], vals[e] = ov[p];
+    for (PetscInt q = ai[r]; q < ai[r + 1]; q++, e++) cols[e] = aj[q] + cstart, vals[e] = av[q];
+    for (; Ao && p < oi[r + 1]; p++, e++) cols[e] = garray[oj[p]], vals[e] = ov[p];
+    PetscCall(MatSetValues(B, 1, &row, e, cols, vals, INSERT_VALUES));
+  }
+  PetscCall(PetscFree2(cols, vals));
   PetscCall(MatSeqAIJRestoreArrayRead(Ad, &av));
   PetscCall(MatRestoreRowIJ(Ad, 0, PETSC_FALSE, PETSC_FALSE, &n, &ai, &aj, &done));
   if (Ao) {
     PetscCall(MatSeqAIJRestoreArrayRead(Ao, &ov));
     PetscCall(MatRestoreRowIJ(Ao, 0, PETSC_FALSE, PETSC_FALSE, &n, &oi, &oj, &done));
   }
+  PetscCall(MatAssemblyBegin(B, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(B, MAT_FINAL_ASSEMBLY));
   PetscFunctionReturn(0);
 }
 
@@ -135,15 +148,10 @@ static PetscErrorCode CreateSubMatrix(Mat A, IS isrow, IS iscol, MatReuse reuse,
   for (PetscInt k = 0; k < nrows; k++) rows[k] = idx[k] - rstart;
   PetscCall(ISRestoreIndices(isrow, &idx));
   if (reuse == MAT_INITIAL_MATRIX) {
-    PetscInt    *bi, *bj;
-    PetscScalar *bv;
-    PetscCall(RowsCSR(Ad, Ao, garray, cstart, nrows, rows, &bi, &bj, &bv));
     PetscCall(MatCreate(PetscObjectComm((PetscObject)A), B));
     PetscCall(MatSetSizes(*B, nrows, cend - cstart, PETSC_DETERMINE, PETSC_DETERMINE));
     PetscCall(MatSetType(*B, mpi ? MATMPIAIJ : MATSEQAIJ));
-    if (mpi) PetscCall(MatMPIAIJSetPreallocationCSR(*B, bi, bj, bv));
-    else PetscCall(MatSeqAIJSetPreallocationCSR(*B, bi, bj, bv));
-    PetscCall(PetscFree3(bi, bj, bv));
+    PetscCall(MakeRows(Ad, Ao, garray, cstart, nrows, rows, *B));
   } else if (mpi) {
     Mat Bd, Bo;
     PetscCall(MatMPIAIJGetSeqAIJ(*B, &Bd, &Bo, NULL));
