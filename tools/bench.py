@@ -30,10 +30,14 @@ ratios that the speed targets are stated in.  Sections (--only, comma separated)
   mpi     the paper case at -mesh_size_factor 0.5, 10 steps (--mpi-steps), on 1 and 2 MPI
           ranks, with the case file's block solver and again with -block_wall joint; then
           for each, MUMPS alone (build/mumps_alone) on the blocks MUMPS factors (the flow and
-          the wall; joint, the flow with the wall) on 1 and 2 ranks, and the ceiling MUMPS's
-          speed-ups put on the step's: the one-rank run's MUMPS analyses and factorizations
-          (its -log_view) sped up as the best-scaling block's, each block's solves as its
-          own, everything else taken as twice as fast (nothing real is)
+          the wall; joint, the flow with the wall) on 1 and 2 ranks, with the ordering and
+          scaling each block's factorization used in the run on that many ranks (INFOG(7)
+          and INFOG(33) of its -ksp_view), and the step's speed-up that MUMPS's speed-ups
+          allow (the "ceiling"): the one-rank run's MUMPS analyses and factorizations (its
+          -log_view) sped up as the best-scaling block's, each block's solves as its own,
+          everything else taken as exactly twice as fast.  It bounds the step's only while
+          nothing else scales better than twice: the mesh block solved one component a rank
+          and cell loops whose halves fit in cache do (docs/performance.md, section 4, MPI)
 
 usage: tools/bench.py [--only paper,fsi1,size,mpi] [--steps 50] [--mpi-steps 10] [--repeat N] [--out DIR] [--freefem DIR] [--turtle DIR] [--turtle-src DIR]"""
 import argparse
@@ -243,8 +247,8 @@ def mumps_ceiling(label, extra, blocks):
     (-mesh_size_factor 0.5 and the options extra; blocks: (name, the -log_view event of its
     solves) in the split's order), 1 and 2 ranks, and the ceiling that puts on the step's
     speed-up (see the docstring at the top).  An event that holds several blocks
-    (MatLUFactorSym, MatLUFactorNum) is sped up as the block that scales best, so that the
-    ceiling stays an upper bound."""
+    (MatLUFactorSym, MatLUFactorNum) is sped up as the block that scales best, so that
+    MUMPS's part of it stays an upper bound."""
     note = lambda why: print('(the ceiling%s is not measured: %s)\n' % (label, why))
     if not os.path.exists(MUMPS_ALONE):
         return note('%s is not built' % MUMPS_ALONE)
@@ -256,32 +260,42 @@ def mumps_ceiling(label, extra, blocks):
         if os.path.exists(f):
             os.remove(f)
     dump_opts = sum((['-newton_fieldsplit_%s_ksp_view_mat' % b, 'binary:' + f] for b, f in files.items()), [])
-    dump = stenofsi('paper 0.5, 1 step, the blocks written%s' % label, 'paper.opts', ['-t_final', '0.01'] + dump_opts + opts)
+    views = {(b, n): os.path.join(work, '%s_block_view_%d.txt' % (b, n)) for b, _ in blocks for n in (1, 2)}
+    view_opts = lambda n: sum((['-newton_fieldsplit_%s_ksp_view' % b, 'ascii:' + views[b, n]] for b, _ in blocks), [])
+    dump = stenofsi('paper 0.5, 1 step, the blocks written%s' % label, 'paper.opts', ['-t_final', '0.01'] + dump_opts + view_opts(1) + opts)
     missing = [b for b, f in files.items() if not os.path.exists(f)]
     if not dump or missing:
         return note('the %s block%s not written' % (', '.join(missing) or 'blocks', ' was' if len(missing) == 1 else 's were'))
+    if not stenofsi('paper 0.5, 1 step on 2 ranks, the blocks\' factorizations viewed%s' % label, 'paper.opts', ['-t_final', '0.01'] + view_opts(2) + opts, ranks=2):
+        return note('the two-rank run that views the blocks\' factorizations failed')
     up = {}
     for b, _ in blocks:
-        # the run's own MUMPS options for the block, as MUMPS alone's (-newton_fieldsplit_<b>_mat_mumps_X v)
-        key = '-newton_fieldsplit_%s_mat_mumps_' % b
-        mumps_opts = sum((['-mat_mumps_' + extra[i][len(key):], extra[i + 1]] for i in range(len(extra) - 1) if extra[i].startswith(key)), [])
+        # the ordering and scaling MUMPS used for the block in the run on n ranks (the code
+        # chooses some by the rank count; the case's options may too), as MUMPS alone's
+        mumps_opts = {}
+        for n in (1, 2):
+            text = open(views[b, n]).read() if os.path.exists(views[b, n]) else ''
+            used = [re.search(r'INFOG\(%s\)[^:]*:\s*(-?\d+)' % k, text) for k in ('7', '33')]
+            if None in used:
+                return note('the %s block\'s view on %d rank(s) has no INFOG(7) or INFOG(33)' % (b, n))
+            mumps_opts[n] = ['-mat_mumps_icntl_7', used[0].group(1), '-mat_mumps_icntl_8', used[1].group(1)]
         runs = {1: [], 2: []}
         for _ in range(max(a.repeat, 1)):
             for n in (1, 2):
-                r = mumps_alone(files[b], n, mumps_opts)
+                r = mumps_alone(files[b], n, mumps_opts[n])
                 if r:
                     runs[n].append(r)
         if not runs[1] or not runs[2]:
             return note('mumps_alone failed on the %s block' % b)
         med = lambda n, k: sorted(r[k] for r in runs[n])[len(runs[n]) // 2]
-        print('### MUMPS alone on the %s block%s (%d unknowns; build/mumps_alone%s, 6 factorizations and 30 solves a run)\n' % (b, label, runs[1][0]['unknowns'], ' ' + ' '.join(mumps_opts) if mumps_opts else ''))
+        print('### MUMPS alone on the %s block%s (%d unknowns; build/mumps_alone, 6 factorizations and 30 solves a run; as in the run, 1 rank %s, 2 ranks %s)\n' % (b, label, runs[1][0]['unknowns'], ' '.join(mumps_opts[1]), ' '.join(mumps_opts[2])))
         print('| ranks | analysis (s) | numerical factorization (s) | solve (s) |')
         print('|---|---|---|---|')
         for n in (1, 2):
             print('| %d | %.4f | %.4f | %.5f |' % (n, med(n, 'analysis'), med(n, 'factorization'), med(n, 'solve')))
         up[b] = {k: med(1, k) / med(2, k) for k in ('analysis', 'factorization', 'solve')}
         print('\nMUMPS alone on 2 ranks, the %s block: analysis %.2fx, factorization %.2fx, solve %.2fx (medians of %d)\n' % (b, up[b]['analysis'], up[b]['factorization'], up[b]['solve'], len(runs[1])))
-        for f in (files[b], files[b] + '.info'):
+        for f in (files[b], files[b] + '.info', views[b, 1], views[b, 2]):
             os.remove(f)
     log = os.path.join(work, 'mpi_ceiling_log_view.txt')
     one = stenofsi('paper 0.5, 1 rank, -log_view%s' % label, 'paper.opts', ['-t_final', '%g' % (0.01 * a.mpi_steps), '-log_view', 'ascii:' + log] + opts)
@@ -301,7 +315,7 @@ def mumps_ceiling(label, extra, blocks):
     mumps = ev['MatLUFactorSym'] + ev['MatLUFactorNum'] + sum(ev[e] for _, e in blocks)
     rest = max(total - mumps, 0.0)
     two = ev['MatLUFactorSym'] / best('analysis') + ev['MatLUFactorNum'] / best('factorization') + sum(ev[e] / up[b]['solve'] for b, e in blocks) + rest / 2
-    print('ceiling of the step\'s speed-up on 2 ranks%s: %.2fx (the one-rank run of %d steps: %.2f s, of which MUMPS\'s analyses %.2f s and numerical factorizations %.2f s, sped up as the best-scaling block\'s, %s, each sped up as its block\'s; the other %.2f s twice as fast)\n' % (
+    print('ceiling of the step\'s speed-up on 2 ranks%s, were all but MUMPS exactly twice as fast: %.2fx (the one-rank run of %d steps: %.2f s, of which MUMPS\'s analyses %.2f s and numerical factorizations %.2f s, sped up as the best-scaling block\'s, %s, each sped up as its block\'s; the other %.2f s twice as fast)\n' % (
         label, total / two, a.mpi_steps, total, ev['MatLUFactorSym'], ev['MatLUFactorNum'], ', '.join('the %s block\'s solves %.2f s (%s)' % (b, ev[e], e) for b, e in blocks), rest))
 
 
