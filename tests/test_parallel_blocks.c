@@ -54,16 +54,21 @@ static PetscErrorCode VectorLaplacian(MPI_Comm comm, PetscReal coupling, unsigne
   PetscFunctionReturn(0);
 }
 
-/* max |X - Y| (entries of two matrices of the same pattern or not) */
+/* max |X - Y| over the entries, and 1 more if their patterns hold different numbers of entries
+ * (the copies rely on the pattern being the one PETSc makes) */
 static PetscErrorCode Difference(Mat X, Mat Y, PetscReal *d)
 {
-  Mat D;
+  Mat     D;
+  MatInfo ix, iy;
 
   PetscFunctionBeginUser;
   PetscCall(MatDuplicate(X, MAT_COPY_VALUES, &D));
   PetscCall(MatAXPY(D, -1.0, Y, DIFFERENT_NONZERO_PATTERN));
   PetscCall(MatNorm(D, NORM_MAX, d));
   PetscCall(MatDestroy(&D));
+  PetscCall(MatGetInfo(X, MAT_GLOBAL_SUM, &ix));
+  PetscCall(MatGetInfo(Y, MAT_GLOBAL_SUM, &iy));
+  if (ix.nz_used != iy.nz_used) *d += 1;
   PetscFunctionReturn(0);
 }
 
@@ -103,6 +108,17 @@ static PetscErrorCode TestRowBlock(MPI_Comm comm)
   CHECK_LE("A. ... and they are the new values' rows", d, 0);
   PetscCall(MatNorm(ours, NORM_MAX, &d));
   CHECK_GE("A. ... which are not zero", d, 1);
+  { /* a new entry in the matrix's pattern: reusing the rows made before is refused */
+    PetscErrorCode err;
+    PetscCall(MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+    PetscCall(MatSetValue(A, rstart, (rstart + 2 * NX * NX / 2 + 7) % (2 * NX * NX), 1.0, ADD_VALUES));
+    PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    err = MatCreateSubMatrix(A, rows, NULL, MAT_REUSE_MATRIX, &ours);
+    PetscCall(PetscPopErrorHandler());
+    CHECK_TRUE("A. after the matrix's pattern changed, reusing the rows is refused (PETSC_ERR_ARG_INCOMP)", err == PETSC_ERR_ARG_INCOMP);
+  }
   /* rows and columns: PETSc's own */
   PetscCall(MatCreateSubMatrix(A, rows, rows, MAT_INITIAL_MATRIX, &ours_rc));
   PetscCall(MatCreateSubMatrix(R, rows, rows, MAT_INITIAL_MATRIX, &theirs_rc));

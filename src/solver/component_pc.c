@@ -77,7 +77,11 @@ static PetscErrorCode SetUp(PC pc)
   PetscCall(PCGetOperators(pc, NULL, &A));
   PetscCall(MatGetOwnershipRange(A, &rstart, NULL));
   PetscCall(MatGetLocalSize(A, &nrows, NULL));
-  PetscCheck(nrows == cs->nlocal, comm, PETSC_ERR_ARG_SIZ, "the matrix has %" PetscInt_FMT " rows here, the components %" PetscInt_FMT, nrows, cs->nlocal);
+  {
+    int sized = nrows == cs->nlocal, all;
+    PetscCallMPI(MPI_Allreduce(&sized, &all, 1, MPI_INT, MPI_LAND, comm)); /* every rank stops, or none */
+    PetscCheck(all, comm, PETSC_ERR_ARG_SIZ, "the matrix's rows on some rank are not those of the components given (here %" PetscInt_FMT " and %" PetscInt_FMT ")", nrows, cs->nlocal);
+  }
   PetscCall(ComponentRows(comm, cs, rstart, &cs->mine));
   PetscCall(MatCreateSubMatrix(A, cs->mine, cs->mine, MAT_INITIAL_MATRIX, &cs->by_comp));
   /* uncoupled components: every entry outside a rank's own rows and columns is zero (the
@@ -87,8 +91,12 @@ static PetscErrorCode SetUp(PC pc)
     PetscReal coupling, largest;
     PetscCall(MatNorm(Ao, NORM_INFINITY, &coupling));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &coupling, 1, MPIU_REAL, MPIU_MAX, comm));
-    PetscCall(MatNorm(A, NORM_INFINITY, &largest));
-    PetscCheck(coupling == 0, comm, PETSC_ERR_ARG_WRONG, "the matrix couples its components (entries up to %g of its largest row sum %g): it cannot be solved one component a rank", (double)coupling, (double)largest);
+    if (coupling != 0) {
+      PetscCall(MatNorm(A, NORM_INFINITY, &largest));
+      PetscCall(PCGetOptionsPrefix(pc, &prefix));
+      SETERRQ(comm, PETSC_ERR_ARG_WRONG, "the matrix couples its components (a row sum of %g between them, of %g in all): it cannot be solved one component a rank (-%spc_type redundant solves it whole on every rank)", (double)coupling,
+              (double)largest, prefix ? prefix : "");
+    }
   }
   PetscCall(MatCreateVecs(cs->by_comp, &cs->xc, &cs->yc));
   {

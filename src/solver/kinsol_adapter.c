@@ -17,7 +17,8 @@
  *           one block Gauss-Seidel sweep over the two or three blocks the caller gave
  *           (FsiNewtonSetBlocks: the flow and the wall, or the flow, then the wall; then the
  *           mesh's interior), each block factored by MUMPS (the last, when SPD, by PETSc's
- *           Cholesky, on more than one rank on every rank whole: PCREDUNDANT).
+ *           Cholesky; on more than one rank one component a rank when it couples none,
+ *           FsiNewtonSetBlockComponents, else on every rank whole: PCREDUNDANT).
  *           The last block is factored again only when its entries changed, and not even
  *           extracted again when the caller declares it constant (spd_last: the linear
  *           extension's); a lagged block (FsiNewtonSetBlockLag: the wall apart) keeps its
@@ -336,6 +337,14 @@ static PetscErrorCode ChooseSpdSolve(FsiNewton nt)
   PetscCall(PetscSNPrintf(redundant, sizeof redundant, "%sredundant_", prefix));
   PetscCall(FirstUnreadOption(1, (const char *const[]){redundant}, bad, sizeof bad, &family));
   nt->component_solve = (PetscBool)(nt->block_ncomp == size && !bad[0]);
+  if (!nt->component_solve) { /* the solve by component's own options would reach nothing */
+    char component[128];
+    PetscCall(PetscSNPrintf(component, sizeof component, "%scomponent_", prefix));
+    PetscCall(FirstUnreadOption(1, (const char *const[]){component}, bad, sizeof bad, &family));
+    PetscCheck(!bad[0], nt->comm, PETSC_ERR_USER_INPUT,
+               "-%s reaches nothing: the %s block is solved one component a rank only on as many ranks as it has components (%" PetscInt_FMT ") and without -%sredundant_* options; here every rank solves it whole (-%sredundant_%s)", bad,
+               nt->block_name[nt->nblocks - 1], nt->block_ncomp, prefix, prefix, bad + strlen(component));
+  }
   PetscCall(PetscSNPrintf(families[0], sizeof families[0], "%spc_factor_", prefix));
   PetscCall(PetscSNPrintf(families[1], sizeof families[1], "%smat_mumps_", prefix));
   PetscCall(FirstUnreadOption(2, (const char *const[]){families[0], families[1]}, bad, sizeof bad, &family));
@@ -468,7 +477,7 @@ static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
   /* a composed block survives only a re-extraction from the same matrix with the same
    * pattern (PCFIELDSPLIT drops its blocks on a new pattern and does not make composed ones
    * again): the Jacobian's is fixed at creation */
-  PetscCall(FsiMatSetRowBlockExtraction(M)); /* the sweep's rows of each block, copied (include/stenofsi/row_block.h) */
+  PetscCall(FsiMatSetRowBlockExtraction(M)); /* three blocks or more: the sweep's rows of each, copied (include/stenofsi/row_block.h) */
   PetscBool lagged = PETSC_FALSE;
   for (PetscInt b = 0; b < last; b++) lagged = (PetscBool)(lagged || nt->block_lagged[b]);
   if (nt->block_spd || lagged) {
@@ -1035,7 +1044,7 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscCall(MatDestroy(&nt->block_constant));
   PetscCall(PetscFree(nt->block_comp));
   nt->block_ncomp = nt->block_ncomp_local = 0;
-  nt->spd_solve_chosen                    = PETSC_FALSE;
+  nt->spd_solve_chosen = nt->component_solve = PETSC_FALSE;
   PetscCall(PetscArrayzero(nt->block_lagged, FSI_NEWTON_MAX_BLOCKS));
   PetscCall(PetscArrayzero(nt->block_well_scaled, FSI_NEWTON_MAX_BLOCKS));
   nt->constant_factored = PETSC_FALSE;
@@ -1055,6 +1064,7 @@ PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton nt, PetscInt ncomp, PetscIn
 
   PetscFunctionBeginUser;
   PetscCheck(nt->nblocks >= 2 && nt->block_spd, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "components are given for an SPD last block (FsiNewtonSetBlocks with spd_last first)");
+  PetscCheck(!nt->spd_solve_chosen, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "the components are given before FsiNewtonSetFromOptions, which chooses the block's solve with them");
   PetscCall(ISGetLocalSize(nt->block_is[nt->nblocks - 1], &n));
   PetscCheck(nlocal == n, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "%" PetscInt_FMT " components for the %s block's %" PetscInt_FMT " unknowns here", nlocal, nt->block_name[nt->nblocks - 1], n);
   PetscCall(PetscFree(nt->block_comp));
@@ -1062,7 +1072,6 @@ PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton nt, PetscInt ncomp, PetscIn
   PetscCall(PetscArraycpy(nt->block_comp, comp, nlocal));
   nt->block_ncomp       = ncomp;
   nt->block_ncomp_local = nlocal;
-  nt->spd_solve_chosen  = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 

@@ -8,7 +8,7 @@ typedef PetscErrorCode (*CreateSubMatrixFn)(Mat, IS, IS, MatReuse, Mat *);
 
 /* On every rank: isrow holds rows this rank owns, and iscol is every column of this rank's
  * (the stride MatCreateSubMatrix makes of a NULL iscol).  Collective: the MPIAIJ path is. */
-static PetscErrorCode IsRowBlock(Mat A, IS isrow, IS iscol, PetscBool *rows_only)
+static PetscErrorCode IsRowBlock(Mat A, IS isrow, IS iscol, PetscBool *is_row_block)
 {
   PetscBool stride;
   PetscInt  rstart, rend, cstart, cend, n, first, step, lo, hi;
@@ -30,7 +30,7 @@ static PetscErrorCode IsRowBlock(Mat A, IS isrow, IS iscol, PetscBool *rows_only
     ok = lo >= rstart && hi < rend;
   }
   PetscCallMPI(MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_LAND, PetscObjectComm((PetscObject)A)));
-  *rows_only = (PetscBool)all;
+  *is_row_block = (PetscBool)all;
   PetscFunctionReturn(0);
 }
 
@@ -117,22 +117,46 @@ static PetscErrorCode CopyRows(Mat A, Mat B, PetscInt nrows, const PetscInt rows
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode CreateSubMatrix(Mat A, IS isrow, IS iscol, MatReuse reuse, Mat *B)
+#define STATE_KEY "FsiRowBlockPattern" /* composed on the rows: the matrix's nonzero state they were made from */
+
+/* PETSc's own MatCreateSubMatrix of A (SeqAIJ has no such operation: PETSc's MatCreateSubMatrix
+ * then takes MatCreateSubMatrices's, and so does this, any reuse but MAT_REUSE_MATRIX made
+ * afresh as there) */
+static PetscErrorCode Original(Mat A, IS isrow, IS iscol, MatReuse reuse, Mat *B)
 {
-  PetscBool rows_only = PETSC_FALSE, mpi;
+  CreateSubMatrixFn original;
 
   PetscFunctionBeginUser;
-  if (reuse != MAT_INPLACE_MATRIX) PetscCall(IsRowBlock(A, isrow, iscol, &rows_only));
-  if (!rows_only) {
-    CreateSubMatrixFn original;
-    PetscCall(PetscObjectQueryFunction((PetscObject)A, ORIGINAL_KEY, &original));
-    if (original) PetscCall((*original)(A, isrow, iscol, reuse, B));
-    else if (reuse == MAT_INITIAL_MATRIX) { /* SeqAIJ has none: PETSc's MatCreateSubMatrix takes MatCreateSubMatrices's */ Mat *sub;
-      PetscCall(MatCreateSubMatrices(A, 1, &isrow, &iscol, MAT_INITIAL_MATRIX, &sub));
-      *B = sub[0];
-      PetscCall(PetscFree(sub));
-    } else PetscCall(MatCreateSubMatrices(A, 1, &isrow, &iscol, reuse, &B));
+  PetscCall(PetscObjectQueryFunction((PetscObject)A, ORIGINAL_KEY, &original));
+  if (original) PetscCall((*original)(A, isrow, iscol, reuse, B));
+  else if (reuse == MAT_REUSE_MATRIX) PetscCall(MatCreateSubMatrices(A, 1, &isrow, &iscol, MAT_REUSE_MATRIX, &B));
+  else {
+    Mat *sub;
+    PetscCall(MatCreateSubMatrices(A, 1, &isrow, &iscol, MAT_INITIAL_MATRIX, &sub));
+    *B = sub[0];
+    PetscCall(PetscFree(sub));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CreateSubMatrix(Mat A, IS isrow, IS iscol, MatReuse reuse, Mat *B)
+{
+  PetscBool        row_block = PETSC_FALSE, mpi;
+  PetscObjectState pattern;
+
+  PetscFunctionBeginUser;
+  if (reuse == MAT_INITIAL_MATRIX || reuse == MAT_REUSE_MATRIX) PetscCall(IsRowBlock(A, isrow, iscol, &row_block));
+  if (!row_block) {
+    PetscCall(Original(A, isrow, iscol, reuse, B));
     PetscFunctionReturn(0);
+  }
+  PetscCall(MatGetNonzeroState(A, &pattern)); /* the same on every rank: assemblies are collective */
+  if (reuse == MAT_REUSE_MATRIX) {
+    PetscContainer    made_from;
+    PetscObjectState *p = NULL;
+    PetscCall(PetscObjectQuery((PetscObject)*B, STATE_KEY, (PetscObject *)&made_from));
+    if (made_from) PetscCall(PetscContainerGetPointer(made_from, (void **)&p));
+    PetscCheck(p && *p == pattern, PetscObjectComm((PetscObject)A), PETSC_ERR_ARG_INCOMP, "the rows to reuse were not made from this matrix's pattern (it changed, or they are not rows of it)");
   }
   PetscCall(PetscObjectTypeCompare((PetscObject)A, MATMPIAIJ, &mpi));
   Mat             Ad = A, Ao = NULL;
@@ -148,35 +172,46 @@ static PetscErrorCode CreateSubMatrix(Mat A, IS isrow, IS iscol, MatReuse reuse,
   for (PetscInt k = 0; k < nrows; k++) rows[k] = idx[k] - rstart;
   PetscCall(ISRestoreIndices(isrow, &idx));
   if (reuse == MAT_INITIAL_MATRIX) {
+    PetscContainer made_from;
     PetscCall(MatCreate(PetscObjectComm((PetscObject)A), B));
     PetscCall(MatSetSizes(*B, nrows, cend - cstart, PETSC_DETERMINE, PETSC_DETERMINE));
     PetscCall(MatSetType(*B, mpi ? MATMPIAIJ : MATSEQAIJ));
     PetscCall(MakeRows(Ad, Ao, garray, cstart, nrows, rows, *B));
-  } else if (mpi) {
-    Mat Bd, Bo;
-    PetscCall(MatMPIAIJGetSeqAIJ(*B, &Bd, &Bo, NULL));
-    PetscCall(CopyRows(Ad, Bd, nrows, rows));
-    PetscCall(CopyRows(Ao, Bo, nrows, rows));
-  } else PetscCall(CopyRows(Ad, *B, nrows, rows));
+    PetscObjectState *p;
+    PetscCall(PetscNew(&p));
+    *p = pattern;
+    PetscCall(PetscContainerCreate(PETSC_COMM_SELF, &made_from));
+    PetscCall(PetscContainerSetPointer(made_from, p));
+    PetscCall(PetscContainerSetUserDestroy(made_from, PetscContainerUserDestroyDefault));
+    PetscCall(PetscObjectCompose((PetscObject)*B, STATE_KEY, (PetscObject)made_from));
+    PetscCall(PetscContainerDestroy(&made_from));
+  } else {
+    if (mpi) {
+      Mat Bd, Bo;
+      PetscCall(MatMPIAIJGetSeqAIJ(*B, &Bd, &Bo, NULL));
+      PetscCall(CopyRows(Ad, Bd, nrows, rows));
+      PetscCall(CopyRows(Ao, Bo, nrows, rows));
+    } else PetscCall(CopyRows(Ad, *B, nrows, rows));
+    /* as PETSc's own reuse does: the assembly marks the new values (the matrix's state) */
+    PetscCall(MatAssemblyBegin(*B, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(*B, MAT_FINAL_ASSEMBLY));
+  }
   PetscCall(PetscFree(rows));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode FsiMatSetRowBlockExtraction(Mat A)
 {
-  PetscErrorCode (*installed)(Mat) = NULL;
-  void (*original)(void)           = NULL;
+  void (*original)(void) = NULL;
   PetscBool seq, mpi;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscObjectQueryFunction((PetscObject)A, ORIGINAL_KEY "_installed", &installed));
-  if (installed) PetscFunctionReturn(0);
+  PetscCall(MatGetOperation(A, MATOP_CREATE_SUBMATRIX, &original)); /* NULL for SeqAIJ (Original) */
+  if (original == (void (*)(void))CreateSubMatrix) PetscFunctionReturn(0);
   PetscCall(PetscObjectTypeCompare((PetscObject)A, MATSEQAIJ, &seq));
   PetscCall(PetscObjectTypeCompare((PetscObject)A, MATMPIAIJ, &mpi));
   PetscCheck(seq || mpi, PetscObjectComm((PetscObject)A), PETSC_ERR_SUP, "the block's rows are copied from SeqAIJ and MPIAIJ matrices only");
-  PetscCall(MatGetOperation(A, MATOP_CREATE_SUBMATRIX, &original)); /* NULL for SeqAIJ (above) */
   PetscCall(PetscObjectComposeFunction((PetscObject)A, ORIGINAL_KEY, (CreateSubMatrixFn)original));
-  PetscCall(PetscObjectComposeFunction((PetscObject)A, ORIGINAL_KEY "_installed", FsiMatSetRowBlockExtraction));
   PetscCall(MatSetOperation(A, MATOP_CREATE_SUBMATRIX, (void (*)(void))CreateSubMatrix));
   PetscFunctionReturn(0);
 }
