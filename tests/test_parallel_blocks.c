@@ -6,7 +6,7 @@
  *      extraction (rows and columns) is PETSc's own;
  *   B. the solve one component a rank (component_pc.h, 2 ranks): on a vector Laplacian of two
  *      interleaved components, whose pattern couples them with explicit zeros (as an
- *      element's matrix does), its solution is that of a direct Cholesky of the whole matrix
+ *      element's matrix does), its solution is that of MUMPS's LU of the whole matrix
  *      to 1e-12; a matrix with a nonzero entry between the components is refused at the setup
  *      (PETSC_ERR_ARG_WRONG), not solved wrongly. */
 #include <stenofsi/component_pc.h>
@@ -136,26 +136,35 @@ static PetscErrorCode TestRowBlock(MPI_Comm comm)
   PetscFunctionReturn(0);
 }
 
-/* the component solve of A x = b against a direct Cholesky of the whole A */
+/* A one-solve KSP on A (preonly), and its PC to choose */
+static PetscErrorCode PreonlyKSP(Mat A, KSP *ksp, PC *pc)
+{
+  PetscFunctionBeginUser;
+  PetscCall(KSPCreate(PetscObjectComm((PetscObject)A), ksp));
+  PetscCall(KSPSetOperators(*ksp, A, A));
+  PetscCall(KSPSetType(*ksp, KSPPREONLY));
+  PetscCall(KSPGetPC(*ksp, pc));
+  PetscFunctionReturn(0);
+}
+
+/* the component solve of A x = b against MUMPS's LU of the whole A */
 static PetscErrorCode SolveByComponent(Mat A, PetscReal *rel, PetscErrorCode *setup_error)
 {
   KSP       ksp, ref;
   PC        pc;
   Vec       b, x, y;
-  PetscInt  rstart, rend, *comp;
-  MPI_Comm  comm = PetscObjectComm((PetscObject)A);
+  IS        comp;
+  PetscInt  rstart, rend, *c;
   PetscReal nrm;
 
   PetscFunctionBeginUser;
   PetscCall(MatGetOwnershipRange(A, &rstart, &rend));
-  PetscCall(PetscMalloc1(rend - rstart, &comp));
-  for (PetscInt r = rstart; r < rend; r++) comp[r - rstart] = r % 2;
-  PetscCall(KSPCreate(comm, &ksp));
-  PetscCall(KSPSetOperators(ksp, A, A));
-  PetscCall(KSPSetType(ksp, KSPPREONLY));
-  PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(FsiPCSetComponentSolve(pc, 2, rend - rstart, comp));
-  PetscCall(PetscFree(comp));
+  PetscCall(PetscMalloc1(rend - rstart, &c));
+  for (PetscInt r = rstart; r < rend; r++) c[r - rstart] = r % 2; /* interleaved: node n's unknowns 2n, 2n + 1 */
+  PetscCall(ISCreateGeneral(PetscObjectComm((PetscObject)A), rend - rstart, c, PETSC_OWN_POINTER, &comp));
+  PetscCall(PreonlyKSP(A, &ksp, &pc));
+  PetscCall(FsiPCSetComponentSolve(pc, comp));
+  PetscCall(ISDestroy(&comp));
   PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
   *setup_error = KSPSetUp(ksp);
   PetscCall(PetscPopErrorHandler());
@@ -175,11 +184,8 @@ static PetscErrorCode SolveByComponent(Mat A, PetscReal *rel, PetscErrorCode *se
     PetscCall(VecRestoreArray(b, &ba));
   }
   PetscCall(KSPSolve(ksp, b, x));
-  /* the reference: Cholesky of the whole matrix (MUMPS's, on every rank count) */
-  PetscCall(KSPCreate(comm, &ref));
-  PetscCall(KSPSetOperators(ref, A, A));
-  PetscCall(KSPSetType(ref, KSPPREONLY));
-  PetscCall(KSPGetPC(ref, &pc));
+  /* the reference: MUMPS's LU of the whole matrix */
+  PetscCall(PreonlyKSP(A, &ref, &pc));
   PetscCall(PCSetType(pc, PCLU));
   PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   PetscCall(KSPSolve(ref, b, y));
@@ -205,7 +211,7 @@ static PetscErrorCode TestComponentSolve(MPI_Comm comm)
   PetscCall(VectorLaplacian(comm, 0.0, 3, &A));
   PetscCall(SolveByComponent(A, &rel, &err));
   CHECK_TRUE("B. uncoupled components (explicit zeros between them): set up", err == 0);
-  CHECK_LE("B. ... solution against a Cholesky of the whole, relative max error", rel, 1e-12);
+  CHECK_LE("B. ... solution against MUMPS's LU of the whole, relative max error", rel, 1e-12);
   PetscCall(MatDestroy(&A));
   PetscCall(VectorLaplacian(comm, 1e-3, 3, &A));
   PetscCall(SolveByComponent(A, &rel, &err));

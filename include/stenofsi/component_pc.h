@@ -18,10 +18,11 @@
 
 #include <petscksp.h>
 
-/* Make pc (of a KSP whose matrix has the rows of comp[], comp[i] the component of this rank's
- * i-th row, in 0..ncomp-1) this solve; the communicator must have ncomp ranks.  The setup fails
- * (PETSC_ERR_ARG_WRONG) if the matrix couples two components; a factorization that fails sets
- * the PC's failed reason (PCGetFailedReasonRank). */
-PetscErrorCode FsiPCSetComponentSolve(PC pc, PetscInt ncomp, PetscInt nlocal, const PetscInt comp[]);
+/* Make pc this solve, for a KSP whose matrix has this rank's rows in comp's layout: comp's
+ * i-th entry is the component of this rank's i-th row, in 0..size-1 (the communicator has
+ * one rank a component; kept by reference).  The setup fails (PETSC_ERR_ARG_WRONG) if the
+ * matrix couples two components; a factorization that fails sets the PC's failed reason
+ * (PCGetFailedReasonRank). */
+PetscErrorCode FsiPCSetComponentSolve(PC pc, IS comp);
 
 #endif

@@ -96,6 +96,9 @@ PetscErrorCode FsiLayoutCreateFieldIS(FsiLayout layout, PetscInt nfields, const 
  * neighbouring rows keep): a block of free unknowns, e.g. the block solver's mesh block,
  * symmetric where the operator is. */
 PetscErrorCode FsiLayoutCreateFreeFieldIS(FsiLayout layout, PetscInt nfields, const FsiField *fields, PetscInt include_mask, PetscInt exclude_mask, IS *is);
+/* The component within its field (0 .. ncomp - 1) of each owned dof of is (an IS of owned
+ * dofs, such as FsiLayoutCreateFieldIS's), in is's order and layout. */
+PetscErrorCode FsiLayoutCreateComponentIS(FsiLayout layout, IS is, IS *comp);
 /* v_i = the field (FsiField, as a real) of each owned dof of a global vector. */
 PetscErrorCode FsiLayoutFieldIndices(FsiLayout layout, Vec v);
 PetscErrorCode FsiLayoutView(FsiLayout layout);

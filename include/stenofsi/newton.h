@@ -115,13 +115,14 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton newton, PetscInt nblocks, const char
 #define FSI_NEWTON_MERGE_ITS 10
 PetscErrorCode FsiNewtonSetBlockMerge(FsiNewton newton, PetscBool merge);
 /* The SPD last block's components, which it does not couple (a vector Laplacian: the mesh
- * extension's stiffness): comp[i] in 0..ncomp-1 is that of its i-th unknown on this rank (the
- * order of FsiNewtonSetBlocks's is[last]).  On as many ranks as components each rank then
+ * extension's stiffness): comp's i-th entry, in 0..ncomp-1, is that of the block's i-th unknown
+ * on this rank (the order of FsiNewtonSetBlocks's is[last]; FsiLayoutCreateComponentIS).  Kept
+ * by reference.  On as many ranks as components each rank then
  * factors and solves one component (include/stenofsi/component_pc.h) instead of every rank
  * the whole block; -newton_fieldsplit_<last>_pc_type redundant, or options of the form
  * -newton_fieldsplit_<last>_redundant_*, keep the whole-block solve.  After
  * FsiNewtonSetBlocks, which forgets them, and before FsiNewtonSetFromOptions. */
-PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton newton, PetscInt ncomp, PetscInt nlocal, const PetscInt comp[]);
+PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton newton, PetscInt ncomp, IS comp);
 /* A block other than the last whose factorization is lagged: kept through the refreshes that
  * the Newton's progress asks for (a contraction, an age), since the sweep only approximates
  * the Jacobian anyway and FGMRES corrects it.  It is factored again at any other refresh

@@ -410,6 +410,25 @@ PetscErrorCode FsiLayoutCreateFreeFieldIS(FsiLayout layout, PetscInt nfields, co
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode FsiLayoutCreateComponentIS(FsiLayout layout, IS is, IS *comp)
+{
+  const PetscInt *idx;
+  PetscInt        n, *c;
+
+  PetscFunctionBeginUser;
+  PetscCall(ISGetLocalSize(is, &n));
+  PetscCall(ISGetIndices(is, &idx));
+  PetscCall(PetscMalloc1(n, &c));
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscInt i = idx[k] - layout->rstart; /* owned: a field's components are consecutive at a node */
+    PetscCheck(i >= 0 && i < layout->rend - layout->rstart, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "dof %" PetscInt_FMT " is not owned here", idx[k]);
+    c[k] = idx[k] - layout->dof[layout->owned_field[i]][layout->owned_node[i]];
+  }
+  PetscCall(ISRestoreIndices(is, &idx));
+  PetscCall(ISCreateGeneral(PetscObjectComm((PetscObject)is), n, c, PETSC_OWN_POINTER, comp));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FsiLayoutFieldIndices(FsiLayout layout, Vec v)
 {
   PetscScalar *a;

@@ -92,16 +92,10 @@ static PetscErrorCode MonolithicSetUp(FsiScheme s)
     is[nblocks - 1] = mesh;
     PetscCall(FsiNewtonSetBlocks(m->newton, nblocks, names, is, FsiAleIsLinear(&prob->ale)));
     if (FsiAleIsLinear(&prob->ale)) { /* the extension alpha grad xi : grad eta couples no two components */
-      const FsiLayout L = prob->layout;
-      const PetscInt *idx;
-      PetscInt        n, *comp;
-      PetscCall(ISGetLocalSize(mesh, &n));
-      PetscCall(ISGetIndices(mesh, &idx));
-      PetscCall(PetscMalloc1(n, &comp));
-      for (PetscInt i = 0; i < n; i++) comp[i] = idx[i] - L->dof[FSI_FIELD_XI][L->owned_node[idx[i] - L->rstart]];
-      PetscCall(ISRestoreIndices(mesh, &idx));
-      PetscCall(FsiNewtonSetBlockComponents(m->newton, FSI_DIM, n, comp));
-      PetscCall(PetscFree(comp));
+      IS comp;
+      PetscCall(FsiLayoutCreateComponentIS(prob->layout, mesh, &comp));
+      PetscCall(FsiNewtonSetBlockComponents(m->newton, FSI_DIM, comp));
+      PetscCall(ISDestroy(&comp));
     }
     /* the wall apart is a bet on weak coupling: lost, the wall joins the flow */
     if (separate) {

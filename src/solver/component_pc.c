@@ -4,8 +4,7 @@
 #include <stenofsi/ordering.h>
 
 typedef struct {
-  PetscInt   ncomp, nlocal;
-  PetscInt  *comp;    /* [nlocal] component of each of this rank's rows */
+  IS         comp;    /* the component of each of this rank's rows: the rank that solves it */
   IS         mine;    /* the rows of this rank's component, all of them, in the matrix's numbering */
   Mat        by_comp; /* the matrix with rank c holding component c's rows and columns */
   VecScatter to_comp; /* the matrix's layout -> by_comp's */
@@ -28,34 +27,24 @@ static PetscErrorCode Reset(ComponentSolve *cs)
   PetscFunctionReturn(0);
 }
 
-/* Rank c's rows: every rank's rows of component c, gathered on rank c in the matrix's
- * (global) numbering, rank by rank and so in increasing order. */
-static PetscErrorCode ComponentRows(MPI_Comm comm, const ComponentSolve *cs, PetscInt rstart, IS *mine)
+/* Rank c's rows: every rank's rows of component c, in the matrix's (global) numbering and
+ * increasing order.  comp read as a partitioning (the rank each row goes to), as PETSc
+ * redistributes: the rows numbered anew rank by rank, and that numbering inverted. */
+static PetscErrorCode ComponentRows(IS comp, IS *mine)
 {
   PetscMPIInt rank, size;
-  PetscInt   *rows, *mine_rows = NULL, nmine = 0;
+  PetscInt   *count;
+  IS          numbering;
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PetscMalloc1(cs->nlocal, &rows));
-  for (PetscInt c = 0; c < cs->ncomp; c++) {
-    PetscMPIInt n = 0, *counts = NULL, *displs = NULL;
-    for (PetscInt i = 0; i < cs->nlocal; i++)
-      if (cs->comp[i] == c) rows[n++] = rstart + i;
-    if (rank == c) PetscCall(PetscMalloc2(size, &counts, size + 1, &displs));
-    PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts, 1, MPI_INT, (PetscMPIInt)c, comm));
-    if (rank == c) {
-      displs[0] = 0;
-      for (PetscMPIInt r = 0; r < size; r++) displs[r + 1] = displs[r] + counts[r];
-      nmine = displs[size];
-      PetscCall(PetscMalloc1(nmine, &mine_rows));
-    }
-    PetscCallMPI(MPI_Gatherv(rows, n, MPIU_INT, mine_rows, counts, displs, MPIU_INT, (PetscMPIInt)c, comm));
-    if (rank == c) PetscCall(PetscFree2(counts, displs));
-  }
-  PetscCall(PetscFree(rows));
-  PetscCall(ISCreateGeneral(comm, nmine, mine_rows, PETSC_OWN_POINTER, mine));
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)comp), &rank));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)comp), &size));
+  PetscCall(PetscMalloc1(size, &count));
+  PetscCall(ISPartitioningCount(comp, size, count));
+  PetscCall(ISPartitioningToNumbering(comp, &numbering));
+  PetscCall(ISInvertPermutation(numbering, count[rank], mine));
+  PetscCall(ISDestroy(&numbering));
+  PetscCall(PetscFree(count));
   PetscFunctionReturn(0);
 }
 
@@ -64,7 +53,7 @@ static PetscErrorCode SetUp(PC pc)
   ComponentSolve *cs;
   Mat             A, Ad, Ao;
   MPI_Comm        comm;
-  PetscInt        rstart, nrows;
+  PetscInt        nrows;
   PetscMPIInt     size;
   const char     *prefix;
 
@@ -72,17 +61,20 @@ static PetscErrorCode SetUp(PC pc)
   PetscCall(PCShellGetContext(pc, &cs));
   PetscCall(PetscObjectGetComm((PetscObject)pc, &comm));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCheck(size == cs->ncomp, comm, PETSC_ERR_ARG_WRONG, "the solve by component needs as many ranks as components (%" PetscInt_FMT "), not %d", cs->ncomp, size);
+  PetscCheck(size > 1, comm, PETSC_ERR_ARG_WRONG, "the solve by component needs two ranks or more, one a component");
   PetscCall(Reset(cs));
   PetscCall(PCGetOperators(pc, NULL, &A));
-  PetscCall(MatGetOwnershipRange(A, &rstart, NULL));
   PetscCall(MatGetLocalSize(A, &nrows, NULL));
   {
-    int sized = nrows == cs->nlocal, all;
+    PetscInt nlocal, lo = 0, hi = 0;
+    PetscCall(ISGetLocalSize(cs->comp, &nlocal));
+    if (nlocal) PetscCall(ISGetMinMax(cs->comp, &lo, &hi));
+    int sized = nrows == nlocal && lo >= 0 && hi < size, all;
     PetscCallMPI(MPI_Allreduce(&sized, &all, 1, MPI_INT, MPI_LAND, comm)); /* every rank stops, or none */
-    PetscCheck(all, comm, PETSC_ERR_ARG_SIZ, "the matrix's rows on some rank are not those of the components given (here %" PetscInt_FMT " and %" PetscInt_FMT ")", nrows, cs->nlocal);
+    PetscCheck(all, comm, PETSC_ERR_ARG_SIZ, "the components on some rank are not the matrix's rows or not in 0..%d, one a rank (here %" PetscInt_FMT " rows, %" PetscInt_FMT " components in %" PetscInt_FMT "..%" PetscInt_FMT ")", size - 1, nrows,
+               nlocal, lo, hi);
   }
-  PetscCall(ComponentRows(comm, cs, rstart, &cs->mine));
+  PetscCall(ComponentRows(cs->comp, &cs->mine));
   PetscCall(MatCreateSubMatrix(A, cs->mine, cs->mine, MAT_INITIAL_MATRIX, &cs->by_comp));
   /* uncoupled components: every entry outside a rank's own rows and columns is zero (the
    * pattern has them: an element's matrix couples all its unknowns) */
@@ -159,7 +151,7 @@ static PetscErrorCode Destroy(PC pc)
   PetscFunctionBeginUser;
   PetscCall(PCShellGetContext(pc, &cs));
   PetscCall(Reset(cs));
-  PetscCall(PetscFree(cs->comp));
+  PetscCall(ISDestroy(&cs->comp));
   PetscCall(PetscFree(cs));
   PetscFunctionReturn(0);
 }
@@ -175,7 +167,7 @@ static PetscErrorCode View(PC pc, PetscViewer viewer)
   PetscCall(PCShellGetContext(pc, &cs));
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &ascii));
   if (!ascii) PetscFunctionReturn(0);
-  PetscCall(PetscViewerASCIIPrintf(viewer, "one component a rank (%" PetscInt_FMT " components), each solved alone; rank 0's:\n", cs->ncomp));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "one component a rank, each solved alone; rank 0's:\n"));
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pc), &rank));
   PetscCall(PetscViewerGetSubViewer(viewer, PETSC_COMM_SELF, &sub));
   if (rank == 0 && cs->local) {
@@ -187,19 +179,15 @@ static PetscErrorCode View(PC pc, PetscViewer viewer)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiPCSetComponentSolve(PC pc, PetscInt ncomp, PetscInt nlocal, const PetscInt comp[])
+PetscErrorCode FsiPCSetComponentSolve(PC pc, IS comp)
 {
   ComponentSolve *cs;
 
   PetscFunctionBeginUser;
-  PetscCheck(ncomp > 1, PetscObjectComm((PetscObject)pc), PETSC_ERR_ARG_OUTOFRANGE, "the solve by component needs two components or more, not %" PetscInt_FMT, ncomp);
-  for (PetscInt i = 0; i < nlocal; i++) PetscCheck(comp[i] >= 0 && comp[i] < ncomp, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "row %" PetscInt_FMT "'s component %" PetscInt_FMT " is not in 0..%" PetscInt_FMT, i, comp[i], ncomp - 1);
   PetscCall(FsiOrderingRegister()); /* the local Cholesky's ordering */
   PetscCall(PetscNew(&cs));
-  cs->ncomp  = ncomp;
-  cs->nlocal = nlocal;
-  PetscCall(PetscMalloc1(nlocal, &cs->comp));
-  PetscCall(PetscArraycpy(cs->comp, comp, nlocal));
+  PetscCall(PetscObjectReference((PetscObject)comp));
+  cs->comp = comp;
   PetscCall(PCSetType(pc, PCSHELL));
   PetscCall(PCShellSetContext(pc, cs));
   PetscCall(PCShellSetSetUp(pc, SetUp));

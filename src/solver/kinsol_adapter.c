@@ -87,8 +87,7 @@ struct _n_FsiNewton {
   Mat                    block_held;        /* block, not spd_last: the last block's matrix of its held factorization */
   Mat                    block_constant;    /* block, spd_last: the last block, extracted once and handed to the split */
   PetscInt               block_ncomp;       /* block, spd_last: the last block's uncoupled components (FsiNewtonSetBlockComponents), 0: not given */
-  PetscInt               block_ncomp_local; /* its unknowns on this rank */
-  PetscInt              *block_comp;        /* [block_ncomp_local] the component of each */
+  IS                     block_comp;        /* the component of each of its unknowns here */
   PetscBool              component_solve;   /* block, spd_last, more than one rank: solved one component a rank (FsiPCSetComponentSolve) */
   PetscBool              spd_solve_chosen;  /* component_solve is decided (ChooseSpdSolve, once: a reset split keeps it) */
   PetscBool              constant_factored; /* block, spd_last: its factorization is held */
@@ -212,23 +211,38 @@ static PetscErrorCode WorstReason(MPI_Comm comm, PCFailedReason *reason)
   PetscFunctionReturn(0);
 }
 
+/* The MUMPS factor matrix of pc (made now if it is not yet), NULL when pc is not a
+ * factorization by MUMPS (the options chose another preconditioner or package). */
+static PetscErrorCode MumpsFactorOf(PC pc, Mat *F)
+{
+  PetscBool     lu, cholesky, mumps;
+  MatSolverType type;
+
+  PetscFunctionBeginUser;
+  *F = NULL;
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCLU, &lu));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &cholesky));
+  if (!lu && !cholesky) PetscFunctionReturn(0);
+  PetscCall(PCFactorSetUpMatSolverType(pc));
+  PetscCall(PCFactorGetMatrix(pc, F));
+  PetscCall(MatFactorGetSolverType(*F, &type));
+  PetscCall(PetscStrcmp(type, MATSOLVERMUMPS, &mumps));
+  if (!mumps) *F = NULL;
+  PetscFunctionReturn(0);
+}
+
 /* -newton_out_of_core: the MUMPS factorization of pc keeps its factors on disk (ICNTL(22) = 1,
  * in MUMPS's OOC_TMPDIR), set on the factor matrix before its analysis so that
  * the PETSc option (-<prefix>mat_mumps_icntl_22) still overrides it.  Idempotent: called
  * before every factorization, since a reset after a failure makes a new factor matrix. */
 static PetscErrorCode SetOutOfCore(FsiNewton nt, PC pc)
 {
-  PetscBool lu, cholesky;
-  Mat       F;
+  Mat F;
 
   PetscFunctionBeginUser;
   if (!nt->out_of_core) PetscFunctionReturn(0);
-  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCLU, &lu));
-  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &cholesky));
-  if (!lu && !cholesky) PetscFunctionReturn(0); /* another preconditioner from the options: nothing is factored */
-  PetscCall(PCFactorSetUpMatSolverType(pc));
-  PetscCall(PCFactorGetMatrix(pc, &F));
-  PetscCall(MatMumpsSetIcntl(F, 22, 1)); /* a no-op for another solver package */
+  PetscCall(MumpsFactorOf(pc, &F));
+  if (F) PetscCall(MatMumpsSetIcntl(F, 22, 1));
   PetscFunctionReturn(0);
 }
 
@@ -244,21 +258,15 @@ static PetscErrorCode SetOutOfCore(FsiNewton nt, PC pc)
  * -<block prefix>mat_mumps_icntl_8 and _7 take precedence. */
 static PetscErrorCode SetWellScaledFactorization(FsiNewton nt, PetscInt b, PC pc)
 {
-  PetscBool     lu, mumps, given;
-  const char   *prefix;
-  MatSolverType type;
-  Mat           F;
-  PetscMPIInt   size;
+  PetscBool   given;
+  const char *prefix;
+  Mat         F;
+  PetscMPIInt size;
 
   PetscFunctionBeginUser;
   if (!nt->block_well_scaled[b]) PetscFunctionReturn(0);
-  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCLU, &lu));
-  if (!lu) PetscFunctionReturn(0); /* another preconditioner from the options */
-  PetscCall(PCFactorGetMatSolverType(pc, &type));
-  PetscCall(PetscStrcmp(type, MATSOLVERMUMPS, &mumps));
-  if (!mumps) PetscFunctionReturn(0);
-  PetscCall(PCFactorSetUpMatSolverType(pc));
-  PetscCall(PCFactorGetMatrix(pc, &F));
+  PetscCall(MumpsFactorOf(pc, &F));
+  if (!F) PetscFunctionReturn(0);
   PetscCall(PCGetOptionsPrefix(pc, &prefix));
   PetscCallMPI(MPI_Comm_size(nt->comm, &size));
   PetscCall(PetscOptionsHasName(NULL, prefix, "-mat_mumps_icntl_8", &given));
@@ -417,7 +425,7 @@ static PetscErrorCode FactorBlocks(FsiNewton nt, PC pc, PCFailedReason *reason)
        * solve; one component a rank, 2.0 ms; docs/performance.md, section 4, MPI). */
       PC pcf = pcb;
       if (spd && size > 1 && nt->component_solve) { /* one component a rank (ChooseSpdSolve) */
-        PetscCall(FsiPCSetComponentSolve(pcb, nt->block_ncomp, nt->block_ncomp_local, nt->block_comp));
+        PetscCall(FsiPCSetComponentSolve(pcb, nt->block_comp));
         pcf = NULL;
       } else if (spd && size > 1) {
         KSP inner;
@@ -477,7 +485,6 @@ static PetscErrorCode ComposeBlocks(FsiNewton nt, Mat M)
   /* a composed block survives only a re-extraction from the same matrix with the same
    * pattern (PCFIELDSPLIT drops its blocks on a new pattern and does not make composed ones
    * again): the Jacobian's is fixed at creation */
-  PetscCall(FsiMatSetRowBlockExtraction(M)); /* three blocks or more: the sweep's rows of each, copied (include/stenofsi/row_block.h) */
   PetscBool lagged = PETSC_FALSE;
   for (PetscInt b = 0; b < last; b++) lagged = (PetscBool)(lagged || nt->block_lagged[b]);
   if (nt->block_spd || lagged) {
@@ -537,6 +544,7 @@ static PetscErrorCode SetUpBlocks(FsiNewton nt)
     }
   }
   PetscCall(ChooseSpdSolve(nt));
+  PetscCall(FsiMatSetRowBlockExtraction(nt->J)); /* three blocks or more: the sweep's rows of each, copied (include/stenofsi/row_block.h) */
   PetscCall(KSPSetType(nt->ksp, KSPFGMRES));
   PetscCall(KSPSetTolerances(nt->ksp, nt->block_rtol, 0.0, PETSC_DEFAULT, 50));
   PetscCall(KSPGetPC(nt->ksp, &pc));
@@ -1042,8 +1050,8 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscCheck(nblocks >= 2 && nblocks <= FSI_NEWTON_MAX_BLOCKS, nt->comm, PETSC_ERR_ARG_OUTOFRANGE, "the block solver takes 2 to %d blocks, not %" PetscInt_FMT, FSI_NEWTON_MAX_BLOCKS, nblocks);
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   PetscCall(MatDestroy(&nt->block_constant));
-  PetscCall(PetscFree(nt->block_comp));
-  nt->block_ncomp = nt->block_ncomp_local = 0;
+  PetscCall(ISDestroy(&nt->block_comp));
+  nt->block_ncomp      = 0;
   nt->spd_solve_chosen = nt->component_solve = PETSC_FALSE;
   PetscCall(PetscArrayzero(nt->block_lagged, FSI_NEWTON_MAX_BLOCKS));
   PetscCall(PetscArrayzero(nt->block_well_scaled, FSI_NEWTON_MAX_BLOCKS));
@@ -1058,20 +1066,20 @@ PetscErrorCode FsiNewtonSetBlocks(FsiNewton nt, PetscInt nblocks, const char *co
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton nt, PetscInt ncomp, PetscInt nlocal, const PetscInt comp[])
+PetscErrorCode FsiNewtonSetBlockComponents(FsiNewton nt, PetscInt ncomp, IS comp)
 {
-  PetscInt n;
+  PetscInt n, nlocal;
 
   PetscFunctionBeginUser;
   PetscCheck(nt->nblocks >= 2 && nt->block_spd, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "components are given for an SPD last block (FsiNewtonSetBlocks with spd_last first)");
   PetscCheck(!nt->spd_solve_chosen, nt->comm, PETSC_ERR_ARG_WRONGSTATE, "the components are given before FsiNewtonSetFromOptions, which chooses the block's solve with them");
   PetscCall(ISGetLocalSize(nt->block_is[nt->nblocks - 1], &n));
+  PetscCall(ISGetLocalSize(comp, &nlocal));
   PetscCheck(nlocal == n, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "%" PetscInt_FMT " components for the %s block's %" PetscInt_FMT " unknowns here", nlocal, nt->block_name[nt->nblocks - 1], n);
-  PetscCall(PetscFree(nt->block_comp));
-  PetscCall(PetscMalloc1(nlocal, &nt->block_comp));
-  PetscCall(PetscArraycpy(nt->block_comp, comp, nlocal));
-  nt->block_ncomp       = ncomp;
-  nt->block_ncomp_local = nlocal;
+  PetscCall(PetscObjectReference((PetscObject)comp));
+  PetscCall(ISDestroy(&nt->block_comp));
+  nt->block_comp  = comp;
+  nt->block_ncomp = ncomp;
   PetscFunctionReturn(0);
 }
 
@@ -1488,7 +1496,7 @@ PetscErrorCode FsiNewtonDestroy(FsiNewton *newton)
   if (nt->LS_gmres) SUNLinSolFree(nt->LS_gmres);
   PetscCall(MatDestroy(&nt->P));
   PetscCall(MatDestroy(&nt->block_held));
-  PetscCall(PetscFree(nt->block_comp));
+  PetscCall(ISDestroy(&nt->block_comp));
   PetscCall(MatDestroy(&nt->block_constant));
   for (PetscInt b = 0; b < nt->nblocks; b++) PetscCall(ISDestroy(&nt->block_is[b]));
   SUNMatDestroy(nt->A);
